@@ -12,6 +12,8 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xplanet
+  libopenmpi-dev openmpi-bin
+  clang-14 libfuzzer-14-dev
 )
 
 missing=()
