@@ -143,9 +143,7 @@ void trace_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
 // The bounding cylinder of the scene (axis along z), for source disks that are cheap to build per
 // path (MixtureSources below), unlike CollimatedSource's own constructor, which projects every
 // mesh vertex.
-struct CylinderBounds {
-  double cx = 0, cy = 0, zmin = 0, zmax = 0, radius_m = 0;
-};
+using CylinderBounds = MixtureSource::Bounds;
 
 // A source disk normal to s covering the cylinder. The cylinder is the hull of its two end disks;
 // each projects into a circle of radius ρ about its projected centre, so the circle about the
@@ -193,48 +191,59 @@ void trace_forward_paths(const PstProblem& problem, const CollimatedSource& sour
   }
 }
 
+MixtureSource::MixtureSource(const PstProblem& problem, std::span<const SourceDirection> directions,
+                             std::span<const double> weights) {
+  STRAY_CHECK(problem.scene != nullptr);
+  STRAY_CHECK(!directions.empty() && directions.size() == weights.size());
+  // CDF table of the weights (prefix sums in index order, normalised).
+  cdf_.resize(weights.size());
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    STRAY_CHECK(std::isfinite(weights[k]) && weights[k] >= 0.0);
+    total_ += weights[k];
+    cdf_[k] = total_;
+  }
+  STRAY_CHECK(total_ > 0.0);
+  for (double& c : cdf_) c /= total_;
+  towards_.resize(directions.size());
+  for (std::size_t k = 0; k < directions.size(); ++k) towards_[k] = directions[k].towards_source();
+  bounds_ = cylinder_bounds(*problem.scene, problem.receiver.aperture_radius_m());
+}
+
+CollimatedSource MixtureSource::pick(Rng& rng) const {
+  const double u = rng.uniform();
+  const std::size_t k = std::min<std::size_t>(
+      static_cast<std::size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()), cdf_.size() - 1);
+  return cylinder_disk_source(towards_[k], bounds_);
+}
+
+void trace_forward_mixture_paths(const PstProblem& problem, const MixtureSource& source, std::uint64_t first_path,
+                                 std::uint64_t last_path, const PstOptions& options, Tally& tally,
+                                 const ForwardScoreHook* hook) {
+  for (std::uint64_t path = first_path; path < last_path; ++path) {
+    Rng rng(options.seed, kMixtureStream, path);
+    const CollimatedSource disk = source.pick(rng);
+    const PathContext context{problem, options, true, options.multiple_importance,
+                              source.total_weight() * disk.disk_area_m2() / problem.receiver.averaging_area_m2(), hook};
+    trace_path(context, disk.sample(rng), rng, tally);
+  }
+}
+
 PstPoint estimate_forward_mixture(const PstProblem& problem, std::span<const SourceDirection> directions,
                                   std::span<const double> weights, const PstOptions& options) {
   STRAY_CHECK(problem.scene != nullptr);
   STRAY_CHECK(problem.materials.size() == problem.scene->part_count());
   STRAY_CHECK(options.max_order >= 0);
-  STRAY_CHECK(!directions.empty() && directions.size() == weights.size());
-  // CDF table of the weights (prefix sums in index order, normalised).
-  std::vector<double> cdf(weights.size());
-  double total = 0.0;
-  for (std::size_t k = 0; k < weights.size(); ++k) {
-    STRAY_CHECK(std::isfinite(weights[k]) && weights[k] >= 0.0);
-    total += weights[k];
-    cdf[k] = total;
-  }
-  STRAY_CHECK(total > 0.0);
-  for (double& c : cdf) c /= total;
-  std::vector<Eigen::Vector3d> towards(directions.size());
-  for (std::size_t k = 0; k < directions.size(); ++k) towards[k] = directions[k].towards_source();
-  const CylinderBounds bounds = cylinder_bounds(*problem.scene, problem.receiver.aperture_radius_m());
-
+  const MixtureSource source(problem, directions, weights);
   const std::size_t parts = problem.scene->part_count();
   const std::uint64_t n_paths = options.paths_per_angle;
   const std::size_t n_blocks = static_cast<std::size_t>((n_paths + kPathsPerBlock - 1) / kPathsPerBlock);
   std::vector<Tally> block_tallies(n_blocks, Tally(options.max_order, parts));
   std::atomic<std::size_t> done{0};
-  const bool mis = options.multiple_importance;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks, 1), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t block = range.begin(); block != range.end(); ++block) {
-      Tally& tally = block_tallies[block];
       const std::uint64_t first = block * kPathsPerBlock;
       const std::uint64_t last = std::min(n_paths, first + kPathsPerBlock);
-      for (std::uint64_t path = first; path < last; ++path) {
-        Rng rng(options.seed, kMixtureStream, path);
-        const double u = rng.uniform();
-        const std::size_t k = std::min<std::size_t>(
-            static_cast<std::size_t>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin()), cdf.size() - 1);
-        const CollimatedSource source = cylinder_disk_source(towards[k], bounds);
-        const PathContext context{problem, options, true, mis,
-                                  total * source.disk_area_m2() / problem.receiver.averaging_area_m2()};
-        const Ray start = source.sample(rng);
-        trace_path(context, start, rng, tally);
-      }
+      trace_forward_mixture_paths(problem, source, first, last, options, block_tallies[block], nullptr);
       const std::size_t finished = ++done;
       if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(n_blocks));
     }

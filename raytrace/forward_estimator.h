@@ -17,6 +17,7 @@
 // Rng(seed, angle index, path index).
 #include <functional>
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -42,6 +43,26 @@ inline constexpr std::uint64_t kMixtureStream = 0x6d69787475726531ull;
 PstPoint estimate_forward_mixture(const PstProblem& problem, std::span<const SourceDirection> directions,
                                   std::span<const double> weights, const PstOptions& options);
 
+// The sampling table of such a mixture (CDF of the weights, directions towards the sources, the
+// scene's bounding cylinder), built once per run and shared read-only by every path.
+class MixtureSource {
+ public:
+  MixtureSource(const PstProblem& problem, std::span<const SourceDirection> directions, std::span<const double> weights);
+  double total_weight() const { return total_; }  // W = Σ w_k
+  // Path i's source: picks k from rng (one uniform draw) and returns the covering disk normal to s_k.
+  CollimatedSource pick(Rng& rng) const;
+
+  struct Bounds {
+    double cx = 0, cy = 0, zmin = 0, zmax = 0, radius_m = 0;
+  };
+
+ private:
+  std::vector<double> cdf_;
+  std::vector<Eigen::Vector3d> towards_;
+  Bounds bounds_;
+  double total_ = 0.0;
+};
+
 // For tallies beyond PST (raytrace/focal_map.h): trace paths [first_path, last_path) of `source`
 // exactly as estimate_forward with next-event estimation does (path i uses Rng(seed, stream, i);
 // estimate_forward's stream is the angle index), folding them into `tally`, and tell `hook` (may be
@@ -51,5 +72,11 @@ using ForwardScoreHook = std::function<void(const Eigen::Vector3d& direction, do
 void trace_forward_paths(const PstProblem& problem, const CollimatedSource& source, std::uint64_t stream,
                          std::uint64_t first_path, std::uint64_t last_path, const PstOptions& options,
                          Tally& tally, const ForwardScoreHook* hook);
+
+// The same for paths [first_path, last_path) of a mixture, exactly as estimate_forward_mixture
+// traces them (Rng(seed, kMixtureStream, i); scores already × W·disk area/averaging area).
+void trace_forward_mixture_paths(const PstProblem& problem, const MixtureSource& source, std::uint64_t first_path,
+                                 std::uint64_t last_path, const PstOptions& options, Tally& tally,
+                                 const ForwardScoreHook* hook);
 
 }  // namespace stray::raytrace
