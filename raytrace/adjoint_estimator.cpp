@@ -2,15 +2,19 @@
 
 #include <atomic>
 #include <cmath>
+#include <span>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/interrupt.h"
 #include "geometry/units.h"
+#include "geometry/work_share.h"
 #include "raytrace/forward_estimator.h"
 #include "raytrace/scatter_frame.h"
 #include "raytrace/simple_scatter.h"
+#include "raytrace/tally_reduce.h"
 
 namespace stray::raytrace {
 namespace {
@@ -63,13 +67,19 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   direct_options.progress = nullptr;
   const PstCurve direct = estimate_forward(problem, directions, direct_options, false);
 
-  // Scattered light: adjoint paths, block tallies of n_dirs each.
-  std::vector<std::vector<Tally>> blocks(n_blocks);
+  // Scattered light: adjoint paths, block tallies of n_dirs each (tally of direction j in block b
+  // at b·n_dirs + j). Under MPI this rank traces only the blocks it owns (geometry/work_share.h).
+  const WorkShare& share = work_share();
+  std::size_t owned_blocks = 0;
+  for (std::uint64_t b = 0; b < n_blocks; ++b) owned_blocks += share.owns(b) ? 1 : 0;
+  std::vector<Tally> blocks(n_blocks * n_dirs, Tally(options.max_order, parts));
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, n_blocks, 1), [&](const tbb::blocked_range<std::uint64_t>& range) {
     std::vector<double> scores(n_dirs);
     for (std::uint64_t block = range.begin(); block != range.end(); ++block) {
-      std::vector<Tally> tallies(n_dirs, Tally(options.max_order, parts));
+      if (!share.owns(block)) continue;
+      throw_if_stopped();
+      std::span<Tally> tallies(blocks.data() + block * n_dirs, n_dirs);
       const std::uint64_t first = block * kPathsPerBlock, last = std::min(n_paths, first + kPathsPerBlock);
       for (std::uint64_t path = first; path < last; ++path) {
         Rng rng(options.seed, kAdjointStream, path);
@@ -115,11 +125,11 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
         }
         for (std::size_t j = 0; j < n_dirs; ++j) tallies[j].add_path(PathScore{0.0, scores[j]});
       }
-      blocks[block] = std::move(tallies);
       const std::size_t finished = ++done;
-      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(n_blocks));
+      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(owned_blocks));
     }
   });
+  sum_tallies_across_ranks(blocks);
 
   PstCurve curve;
   curve.receiver = receiver.name();
@@ -127,7 +137,7 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   curve.paths_per_angle = n_paths;
   for (std::size_t j = 0; j < n_dirs; ++j) {
     Tally total(options.max_order, parts);
-    for (const auto& b : blocks) total.merge(b[j]);
+    for (std::uint64_t b = 0; b < n_blocks; ++b) total.merge(blocks[b * n_dirs + j]);
     PstPoint point = finalize(total, rad_to_deg(directions[j].theta_rad), rad_to_deg(directions[j].psi_rad),
                               scene.part_names());
     // Combine with the forward direct part (independent estimates: variances add).

@@ -10,8 +10,11 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/interrupt.h"
 #include "geometry/units.h"
+#include "geometry/work_share.h"
 #include "raytrace/scatter_frame.h"
+#include "raytrace/tally_reduce.h"
 
 namespace stray::raytrace {
 namespace {
@@ -185,6 +188,7 @@ void trace_forward_paths(const PstProblem& problem, const CollimatedSource& sour
                          Tally& tally, const ForwardScoreHook* hook) {
   const PathContext context{problem, options, true, options.multiple_importance,
                             source.disk_area_m2() / problem.receiver.averaging_area_m2(), hook};
+  throw_if_stopped();  // callers pass one block at a time
   for (std::uint64_t path = first_path; path < last_path; ++path) {
     Rng rng(options.seed, stream, path);
     trace_path(context, source.sample(rng), rng, tally);
@@ -219,6 +223,7 @@ CollimatedSource MixtureSource::pick(Rng& rng) const {
 void trace_forward_mixture_paths(const PstProblem& problem, const MixtureSource& source, std::uint64_t first_path,
                                  std::uint64_t last_path, const PstOptions& options, Tally& tally,
                                  const ForwardScoreHook* hook) {
+  throw_if_stopped();  // callers pass one block at a time
   for (std::uint64_t path = first_path; path < last_path; ++path) {
     Rng rng(options.seed, kMixtureStream, path);
     const CollimatedSource disk = source.pick(rng);
@@ -237,17 +242,23 @@ PstPoint estimate_forward_mixture(const PstProblem& problem, std::span<const Sou
   const std::size_t parts = problem.scene->part_count();
   const std::uint64_t n_paths = options.paths_per_angle;
   const std::size_t n_blocks = static_cast<std::size_t>((n_paths + kPathsPerBlock - 1) / kPathsPerBlock);
+  // Under MPI this rank traces only the blocks it owns (geometry/work_share.h).
+  const WorkShare& share = work_share();
+  std::size_t owned = 0;
+  for (std::size_t block = 0; block < n_blocks; ++block) owned += share.owns(block) ? 1 : 0;
   std::vector<Tally> block_tallies(n_blocks, Tally(options.max_order, parts));
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks, 1), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t block = range.begin(); block != range.end(); ++block) {
+      if (!share.owns(block)) continue;
       const std::uint64_t first = block * kPathsPerBlock;
       const std::uint64_t last = std::min(n_paths, first + kPathsPerBlock);
       trace_forward_mixture_paths(problem, source, first, last, options, block_tallies[block], nullptr);
       const std::size_t finished = ++done;
-      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(n_blocks));
+      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(owned));
     }
   });
+  sum_tallies_across_ranks(block_tallies);
   Tally sum(options.max_order, parts);
   for (const Tally& t : block_tallies) sum.merge(t);
   return finalize(sum, 0.0, 0.0, problem.scene->part_names());
@@ -268,10 +279,16 @@ PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirec
   for (const auto& d : directions)
     sources.emplace_back(d, problem.scene->vertices_m(), problem.receiver.aperture_radius_m());
 
+  // Under MPI this rank traces only the tasks (angle, block) it owns (geometry/work_share.h).
+  const WorkShare& share = work_share();
+  std::size_t owned = 0;
+  for (std::size_t task = 0; task < n_tasks; ++task) owned += share.owns(task) ? 1 : 0;
   std::vector<Tally> block_tallies(n_tasks, Tally(options.max_order, parts));
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_tasks, 1), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t task = range.begin(); task != range.end(); ++task) {
+      if (!share.owns(task)) continue;
+      throw_if_stopped();
       const std::size_t angle = task / blocks_per_angle;
       const std::uint64_t block = task % blocks_per_angle;
       const CollimatedSource& source = sources[angle];
@@ -287,9 +304,10 @@ PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirec
         trace_path(context, start, rng, tally);
       }
       const std::size_t finished = ++done;
-      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(n_tasks));
+      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(owned));
     }
   });
+  sum_tallies_across_ranks(block_tallies);
 
   PstCurve curve;
   curve.receiver = problem.receiver.name();

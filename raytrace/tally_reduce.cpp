@@ -1,0 +1,60 @@
+#include "raytrace/tally_reduce.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "geometry/error.h"
+#include "geometry/work_share.h"
+
+namespace stray::raytrace {
+namespace {
+
+constexpr std::size_t kScalars = 7 + 6;  // paths, 3 × (sum, sum_sq); 6 energy entries
+// At most this many doubles per collective (8 MB), so the extra memory stays bounded.
+constexpr std::size_t kMaxChunkDoubles = std::size_t{1} << 20;
+
+double* put(const Tally& t, double* out) {
+  *out++ = static_cast<double>(t.paths);
+  for (double v : {t.sum, t.sum_sq, t.direct_sum, t.direct_sum_sq, t.scattered_sum, t.scattered_sum_sq}) *out++ = v;
+  out = std::copy(t.by_order.begin(), t.by_order.end(), out);
+  out = std::copy(t.by_part.begin(), t.by_part.end(), out);
+  const EnergyLedger& e = t.energy;
+  for (double v : {e.injected, e.absorbed, e.escaped, e.received, e.truncated, e.roulette}) *out++ = v;
+  return out;
+}
+
+const double* get(Tally& t, const double* in) {
+  STRAY_CHECK(*in >= 0 && *in < 9007199254740992.0 && std::floor(*in) == *in);  // 2^53
+  t.paths = static_cast<std::uint64_t>(*in++);
+  for (double* v : {&t.sum, &t.sum_sq, &t.direct_sum, &t.direct_sum_sq, &t.scattered_sum, &t.scattered_sum_sq}) *v = *in++;
+  for (double& v : t.by_order) v = *in++;
+  for (double& v : t.by_part) v = *in++;
+  EnergyLedger& e = t.energy;
+  for (double* v : {&e.injected, &e.absorbed, &e.escaped, &e.received, &e.truncated, &e.roulette}) *v = *in++;
+  return in;
+}
+
+}  // namespace
+
+std::size_t flat_size(const Tally& t) { return kScalars + t.by_order.size() + t.by_part.size(); }
+
+void sum_tallies_across_ranks(std::span<Tally> tallies) {
+  const WorkShare& share = work_share();
+  if (!share.distributed() || tallies.empty()) return;
+  const std::size_t per = flat_size(tallies.front());
+  for (const Tally& t : tallies) STRAY_CHECK(flat_size(t) == per);
+  const std::size_t per_chunk = std::max<std::size_t>(1, kMaxChunkDoubles / per);
+  std::vector<double> buffer;
+  for (std::size_t first = 0; first < tallies.size(); first += per_chunk) {
+    const std::size_t last = std::min(tallies.size(), first + per_chunk);
+    buffer.resize((last - first) * per);
+    double* out = buffer.data();
+    for (std::size_t i = first; i < last; ++i) out = put(tallies[i], out);
+    share.sum_across_ranks(buffer);
+    const double* in = buffer.data();
+    for (std::size_t i = first; i < last; ++i) in = get(tallies[i], in);
+  }
+}
+
+}  // namespace stray::raytrace
