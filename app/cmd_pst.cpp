@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,8 @@
 #include "app/output_file.h"
 #include "app/plot_output.h"
 #include "app/range_parse.h"
+#include "app/run_setup.h"
+#include "app/scenario.h"
 #include "geometry/error.h"
 #include "geometry/focal_mask.h"
 #include "geometry/mesh_io.h"
@@ -47,27 +50,123 @@ struct PstOptionsCli {
   std::optional<double> field_edge_deg, exclusion_deg;  // --plot markers (field edge default: from the field)
 };
 
-raytrace::Receiver make_receiver(const PstOptionsCli& o) {
-  const double r_m = o.aperture_radius_mm * kMmToM;
-  const double f_m = o.focal_length_mm * kMmToM;
-  if (o.receiver == "exit") {
-    if (o.mask != "none") throw_input_error("--mask {}: a mask needs --receiver focal", o.mask);
+// Everything one trace needs, from the flags alone (--baffle) or from a scenario with the flags
+// given explicitly on the command line on top (--scenario).
+struct PstJob {
+  geometry::Mesh mesh;
+  std::string mesh_label;  // the --baffle path, or the scenario's baffle source
+  std::vector<raytrace::MaterialRule> rules;
+  raytrace::Receiver receiver = raytrace::Receiver::exit_aperture(1.0);
+  geometry::FocalMask field = geometry::FocalMask::disk(1.0);  // the detector field (plot's field edge)
+  double field_focal_length_m = 1.0;
+  raytrace::PstMethod method = raytrace::PstMethod::forward;
+  std::vector<double> angles_deg, azimuths_deg;
+  std::uint64_t rays = 0;
+  int max_order = 0;
+  double aperture_radius_mm = 0.0, focal_length_mm = 0.0;
+};
+
+raytrace::PstMethod parse_method(const std::string& name) {
+  if (name == "forward-analog") return raytrace::PstMethod::forward_analog;
+  if (name == "adjoint") return raytrace::PstMethod::adjoint;
+  return raytrace::PstMethod::forward;
+}
+
+// The receiver of `kind` (exit|focal) with the focal-plane `mask` (already built at f).
+raytrace::Receiver make_receiver(const std::string& kind, const std::string& mask_name, bool mask_given,
+                                 const geometry::FocalMask& mask, double aperture_radius_mm, double focal_length_mm) {
+  const double r_m = aperture_radius_mm * kMmToM;
+  if (kind == "exit") {
+    if (mask_given && mask_name != "none") throw_input_error("--mask {}: a mask needs --receiver focal", mask_name);
     return raytrace::Receiver::exit_aperture(r_m);
   }
-  if (!(f_m > 0 && std::isfinite(f_m)))
-    throw_input_error("--focal-length-mm: must be positive and finite (got {})", o.focal_length_mm);
-  if (o.mask == "none")
-    return raytrace::Receiver::focal_plane(
-        r_m, f_m,
-        geometry::FocalMask::rectangle(f_m * std::tan(deg_to_rad(kFieldXDeg / 2)), f_m * std::tan(deg_to_rad(kFieldYDeg / 2))));
-  geometry::NSlitShape shape;
-  shape.length_rad = deg_to_rad(kSlitLengthDeg);
-  shape.spacing_rad = deg_to_rad(kSlitSpacingDeg);
-  shape.width_rad = o.slit_width_deg > 0
-                        ? deg_to_rad(o.slit_width_deg)
-                        : geometry::nslit_width_from_solid_angle(kSlitSolidAngleDeg2 * kDegToRad * kDegToRad,
-                                                                 shape.length_rad, shape.spacing_rad);
-  return raytrace::Receiver::focal_plane(r_m, f_m, geometry::FocalMask::nslit(shape, f_m));
+  return raytrace::Receiver::focal_plane(r_m, focal_length_mm * kMmToM, mask);
+}
+
+void check_optics(double aperture_radius_mm, double focal_length_mm) {
+  if (!(aperture_radius_mm > 0 && std::isfinite(aperture_radius_mm)))
+    throw_input_error("--aperture-radius-mm: must be positive and finite (got {})", aperture_radius_mm);
+  if (!(focal_length_mm > 0 && std::isfinite(focal_length_mm)))
+    throw_input_error("--focal-length-mm: must be positive and finite (got {})", focal_length_mm);
+}
+
+// --baffle FILE: every input from the flags and their defaults.
+PstJob job_from_flags(const PstOptionsCli& o) {
+  PstJob job;
+  job.mesh_label = o.baffle;
+  job.method = parse_method(o.method);
+  if (o.angles.empty()) throw_input_error("stray pst: --angles A:B:STEP is required with --baffle");
+  job.angles_deg = parse_range(o.angles, "--angles", 100'000);
+  job.azimuths_deg = {o.azimuth_deg};
+  job.rays = o.rays;
+  job.max_order = o.max_order;
+  job.aperture_radius_mm = o.aperture_radius_mm;
+  job.focal_length_mm = o.focal_length_mm;
+  if (o.materials.empty())
+    throw_input_error("--material: no material rule given; map every part, e.g. --material '*=lambertian:0.04'");
+  for (const auto& m : o.materials) job.rules.push_back(raytrace::parse_material_rule(m, "--material"));
+  check_optics(o.aperture_radius_mm, o.focal_length_mm);
+  const double f_m = o.focal_length_mm * kMmToM;
+  const geometry::FocalMask rectangle = geometry::FocalMask::rectangle(
+      f_m * std::tan(deg_to_rad(kFieldXDeg / 2)), f_m * std::tan(deg_to_rad(kFieldYDeg / 2)));
+  geometry::FocalMask mask = rectangle;
+  if (o.mask == "nslit" && o.receiver == "focal") {
+    geometry::NSlitShape shape;
+    shape.length_rad = deg_to_rad(kSlitLengthDeg);
+    shape.spacing_rad = deg_to_rad(kSlitSpacingDeg);
+    shape.width_rad = o.slit_width_deg > 0
+                          ? deg_to_rad(o.slit_width_deg)
+                          : geometry::nslit_width_from_solid_angle(kSlitSolidAngleDeg2 * kDegToRad * kDegToRad,
+                                                                   shape.length_rad, shape.spacing_rad);
+    mask = geometry::FocalMask::nslit(shape, f_m);
+  }
+  job.receiver = make_receiver(o.receiver, o.mask, true, mask, o.aperture_radius_mm, o.focal_length_mm);
+  job.field = o.receiver == "focal" ? mask : rectangle;
+  job.field_focal_length_m = f_m;
+  job.mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
+  return job;
+}
+
+// --scenario FILE: the baffle (generated or imported), materials, optics, focal mask, PST angles,
+// azimuths, method, rays and max order of the scenario (through setup_run, the one scenario
+// interpreter); a flag given explicitly on the command line (`given(flag)`) wins.
+PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const char*)>& given,
+                         std::uint64_t seed) {
+  Scenario scenario = Scenario::load(o.scenario);
+  if (given("--units")) scenario.set("baffle.units", fmt::format("\"{}\"", o.units));
+  const RunSetup setup = setup_run(scenario, false, seed);
+  PstJob job;
+  job.mesh = setup.mesh;
+  job.mesh_label = setup.baffle_source;
+  job.method = given("--method") ? parse_method(o.method) : setup.method;
+  job.angles_deg = given("--angles") ? parse_range(o.angles, "--angles", 100'000) : setup.angles_deg;
+  job.azimuths_deg = given("--azimuth-deg") ? std::vector<double>{o.azimuth_deg} : setup.azimuths_deg;
+  job.rays = given("--rays") ? o.rays : setup.pst_options.paths_per_angle;
+  job.max_order = given("--max-order") ? o.max_order : setup.pst_options.max_order;
+  job.aperture_radius_mm = given("--aperture-radius-mm") ? o.aperture_radius_mm : scenario.number("optics.aperture_radius_mm");
+  job.focal_length_mm = given("--focal-length-mm") ? o.focal_length_mm : scenario.number("optics.focal_length_mm");
+  check_optics(job.aperture_radius_mm, job.focal_length_mm);
+  if (given("--material")) {
+    for (const auto& m : o.materials) job.rules.push_back(raytrace::parse_material_rule(m, "--material"));
+  } else {
+    job.rules = setup.rules;
+  }
+  const double f_m = job.focal_length_mm * kMmToM;
+  const std::string mask_name = given("--mask") ? o.mask : scenario.string("focal_plane.mask");
+  std::optional<double> width_rad;
+  if (given("--slit-width-deg")) {
+    width_rad = deg_to_rad(o.slit_width_deg);
+    if (!(o.slit_width_deg < scenario.number("focal_plane.slit_spacing_deg")))
+      throw_input_error("--slit-width-deg {}: must be smaller than the scenario's slit spacing {} deg", o.slit_width_deg,
+                        scenario.number("focal_plane.slit_spacing_deg"));
+  }
+  const geometry::FocalMask rectangle = scenario_field_rectangle(scenario, f_m);
+  const geometry::FocalMask mask =
+      mask_name == "nslit" ? geometry::FocalMask::nslit(scenario_slit_shape(scenario, width_rad), f_m) : rectangle;
+  job.receiver = make_receiver(o.receiver, mask_name, given("--mask"), mask, job.aperture_radius_mm, job.focal_length_mm);
+  job.field = o.receiver == "focal" ? mask : rectangle;
+  job.field_focal_length_m = f_m;
+  return job;
 }
 
 std::string csv_of(const raytrace::PstCurve& curve) {
@@ -82,8 +181,8 @@ std::string csv_of(const raytrace::PstCurve& curve) {
   return text;
 }
 
-nlohmann::json json_of(const raytrace::PstCurve& curve, const PstOptionsCli& o, const raytrace::Receiver& receiver,
-                       const raytrace::Scene& scene, const std::vector<raytrace::ScatterModel>& materials,
+nlohmann::json json_of(const raytrace::PstCurve& curve, const PstJob& job, const raytrace::Scene& scene,
+                       const std::vector<raytrace::ScatterModel>& materials, const std::string& scenario,
                        std::uint64_t seed, double seconds) {
   nlohmann::json points = nlohmann::json::array();
   for (const auto& p : curve.points) {
@@ -110,45 +209,46 @@ nlohmann::json json_of(const raytrace::PstCurve& curve, const PstOptionsCli& o, 
                       {"rays", curve.paths_per_angle},
                       {"seed", seed},
                       {"seconds", seconds},
-                      {"max_order", o.max_order},
-                      {"aperture_radius_mm", o.aperture_radius_mm},
+                      {"max_order", job.max_order},
+                      {"aperture_radius_mm", job.aperture_radius_mm},
                       {"parts", parts},
                       {"points", points}};
-  if (receiver.kind() == raytrace::Receiver::Kind::focal) {
-    j["focal_length_mm"] = o.focal_length_mm;
-    j["mask"] = receiver.mask().describe();
-    j["mask_area_mm2"] = receiver.mask().area_m2() * 1e6;
+  if (!scenario.empty()) {
+    j["scenario"] = scenario;
+    j["baffle"] = job.mesh_label;
+  }
+  if (job.receiver.kind() == raytrace::Receiver::Kind::focal) {
+    j["focal_length_mm"] = job.focal_length_mm;
+    j["mask"] = job.receiver.mask().describe();
+    j["mask_area_mm2"] = job.receiver.mask().area_m2() * 1e6;
   }
   return j;
 }
 
 // Off-axis angle [deg] where a source at azimuth ψ leaves the detector field: the focal mask's
-// bounds for a focal receiver, the 3°×6° field rectangle for the exit aperture.
-double field_edge_deg(const raytrace::Receiver& receiver, const PstOptionsCli& o) {
-  const double f_m = o.focal_length_mm * kMmToM;
-  const geometry::FocalMask field =
-      receiver.kind() == raytrace::Receiver::Kind::focal
-          ? receiver.mask()
-          : geometry::FocalMask::rectangle(f_m * std::tan(deg_to_rad(kFieldXDeg / 2)), f_m * std::tan(deg_to_rad(kFieldYDeg / 2)));
-  const double f = receiver.kind() == raytrace::Receiver::Kind::focal ? receiver.focal_length_m() : f_m;
-  const auto b = field.bounds_m();
+// bounds for a focal receiver, the field rectangle (3°×6°, or the scenario's) for the exit aperture.
+double field_edge_deg(const PstJob& job, double azimuth_deg) {
+  const auto b = job.field.bounds_m();
   const double hx = std::max(std::abs(b[0]), std::abs(b[2])), hy = std::max(std::abs(b[1]), std::abs(b[3]));
-  const double c = std::abs(std::cos(deg_to_rad(o.azimuth_deg))), s = std::abs(std::sin(deg_to_rad(o.azimuth_deg)));
+  const double c = std::abs(std::cos(deg_to_rad(azimuth_deg))), s = std::abs(std::sin(deg_to_rad(azimuth_deg)));
   const double reach_m = std::min(c > 1e-12 ? hx / c : HUGE_VAL, s > 1e-12 ? hy / s : HUGE_VAL);
-  return rad_to_deg(std::atan(reach_m / f));
+  return rad_to_deg(std::atan(reach_m / job.field_focal_length_m));
 }
 
-sensor::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o, const raytrace::Receiver& receiver) {
+// The curve at the first azimuth (the only one unless a scenario lists several).
+sensor::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o, const PstJob& job) {
+  const double psi_deg = job.azimuths_deg.front();
   sensor::PstPlot plot;
   plot.title = fmt::format("PST of {} ({}, {}, {} paths/angle, psi = {} deg)",
-                           std::filesystem::path(o.baffle).filename().string(), receiver.name(), curve.method,
-                           curve.paths_per_angle, o.azimuth_deg);
+                           std::filesystem::path(job.mesh_label).filename().string(), job.receiver.name(), curve.method,
+                           curve.paths_per_angle, psi_deg);
   auto add = [&](std::string label, sensor::LineStyle line, sensor::Marker marker, auto value, auto error) {
     sensor::PstCurve c;
     c.label = std::move(label);
     c.line = line;
     c.marker = marker;
     for (const auto& p : curve.points) {
+      if (p.psi_deg != psi_deg) continue;
       c.theta_deg.push_back(p.theta_deg);
       c.pst.push_back(value(p));
       if (error) c.pst_err.push_back(error(p));
@@ -173,85 +273,76 @@ sensor::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o,
         return sum;
       },
       Err(nullptr));
-  plot.field_edge_deg = o.field_edge_deg ? *o.field_edge_deg : field_edge_deg(receiver, o);
+  plot.field_edge_deg = o.field_edge_deg ? *o.field_edge_deg : field_edge_deg(job, psi_deg);
   plot.exclusion_deg = o.exclusion_deg;
   return sensor::pst_figure(plot);
 }
 
-void run_pst(const PstOptionsCli& o, const GlobalOptions& global) {
+void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& given, const GlobalOptions& global) {
   // Validate every input before any work or output.
-  if (!o.scenario.empty())
-    throw_input_error("--scenario {}: `stray pst --scenario` is not implemented yet (scenario issue); use --baffle FILE",
-                      o.scenario);
-  if (o.baffle.empty()) throw_input_error("stray pst: --baffle FILE is required");
+  if (!o.baffle.empty() && !o.scenario.empty())
+    throw_input_error("--baffle {} and --scenario {}: give one of them (the scenario names its baffle in [baffle])",
+                      o.baffle, o.scenario);
+  if (o.baffle.empty() && o.scenario.empty()) throw_input_error("stray pst: give --baffle FILE or --scenario FILE");
   if (!o.plot.empty() && std::filesystem::path(o.plot).extension() != ".png")
     throw_input_error("--plot {}: a plot image must be a .png file", o.plot);
   for (const auto& [flag, v] : {std::pair{"--field-edge-deg", o.field_edge_deg}, std::pair{"--exclusion-deg", o.exclusion_deg}})
     if (v && !(*v >= 0 && *v <= 180)) throw_input_error("{}: {} is outside [0°, 180°]", flag, *v);
-  raytrace::PstMethod method = raytrace::PstMethod::forward;
-  if (o.method == "forward-analog") method = raytrace::PstMethod::forward_analog;
-  if (o.method == "adjoint") method = raytrace::PstMethod::adjoint;
-  const std::vector<double> angles_deg = parse_range(o.angles, "--angles", 100'000);
-  for (double a : angles_deg)
-    if (a < 0 || a > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", a);
   if (!std::isfinite(o.azimuth_deg)) throw_input_error("--azimuth-deg: must be finite");
-  if (!(o.aperture_radius_mm > 0 && std::isfinite(o.aperture_radius_mm)))
-    throw_input_error("--aperture-radius-mm: must be positive and finite (got {})", o.aperture_radius_mm);
-  if (o.materials.empty())
-    throw_input_error("--material: no material rule given; map every part, e.g. --material '*=lambertian:0.04'");
   std::string out_ext;
   if (!o.out.empty()) {
     out_ext = std::filesystem::path(o.out).extension().string();
     if (out_ext != ".csv" && out_ext != ".json")
       throw_input_error("--out {}: unknown output format '{}' (use .csv or .json)", o.out, out_ext);
   }
-  std::vector<raytrace::MaterialRule> rules;
-  for (const auto& m : o.materials) rules.push_back(raytrace::parse_material_rule(m, "--material"));
-  const raytrace::Receiver receiver = make_receiver(o);
-
-  const geometry::Mesh mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
-  const raytrace::Scene scene(mesh);
+  const PstJob job = o.scenario.empty() ? job_from_flags(o) : job_from_scenario(o, given, global.seed);
+  for (double a : job.angles_deg)
+    if (a < 0 || a > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", a);
+  const raytrace::Scene scene(job.mesh);
   raytrace::PstProblem problem;
   problem.scene = &scene;
-  problem.materials = raytrace::assign_materials(rules, scene.part_names());
-  problem.receiver = receiver;
-  if (receiver.aperture_radius_m() > 0 && (scene.upper_m().z() <= 0 || scene.lower_m().z() < -1e-6))
+  problem.materials = raytrace::assign_materials(job.rules, scene.part_names());
+  problem.receiver = job.receiver;
+  if (job.receiver.aperture_radius_m() > 0 && (scene.upper_m().z() <= 0 || scene.lower_m().z() < -1e-6))
     log_warn("{}: mesh spans z = {:.4g} … {:.4g} mm; the sensor frame expects the baffle over 0 ≤ z ≤ L",
-             o.baffle, scene.lower_m().z() * kMToMm, scene.upper_m().z() * kMToMm);
+             job.mesh_label, scene.lower_m().z() * kMToMm, scene.upper_m().z() * kMToMm);
 
-  if (method == raytrace::PstMethod::adjoint)
+  if (job.method == raytrace::PstMethod::adjoint)
     for (std::size_t i = 0; i < scene.part_count(); ++i)
       if (problem.materials[i].is_specular())
         log_warn("--method adjoint: part '{}' is a mirror; light whose first interaction is a mirror is not "
                  "sampled by the adjoint method (use --method forward)", scene.part_name(static_cast<int>(i)));
   std::vector<raytrace::SourceDirection> directions;
-  for (double a : angles_deg) directions.push_back({deg_to_rad(a), deg_to_rad(o.azimuth_deg)});
+  for (double a : job.angles_deg)
+    for (double psi : job.azimuths_deg) directions.push_back({deg_to_rad(a), deg_to_rad(psi)});
   raytrace::PstOptions options;
-  options.paths_per_angle = o.rays;
-  options.max_order = o.max_order;
+  options.paths_per_angle = job.rays;
+  options.max_order = job.max_order;
   options.seed = global.seed;
   Progress progress("pst", 1.0);
   options.progress = [&progress](double f) { progress.update(f); };
 
-  log_info("pst: {} angle(s) × {} paths, receiver {}, method {}, {} part(s), {} triangles", directions.size(), o.rays,
-           receiver.name(), raytrace::method_name(method), scene.part_count(), mesh.triangle_count());
+  log_info("pst: {} angle(s) × {} paths, receiver {}, method {}, {} part(s), {} triangles{}", directions.size(), job.rays,
+           job.receiver.name(), raytrace::method_name(job.method), scene.part_count(), job.mesh.triangle_count(),
+           o.scenario.empty() ? "" : fmt::format(" (scenario {}: {})", o.scenario, job.mesh_label));
   const auto start = std::chrono::steady_clock::now();
-  raytrace::PstCurve curve = raytrace::compute_pst(problem, directions, method, options);
+  raytrace::PstCurve curve = raytrace::compute_pst(problem, directions, job.method, options);
+  const std::size_t n_psi = job.azimuths_deg.size();
   for (std::size_t i = 0; i < curve.points.size(); ++i) {  // report the angles exactly as given
-    curve.points[i].theta_deg = angles_deg[i];
-    curve.points[i].psi_deg = o.azimuth_deg;
+    curve.points[i].theta_deg = job.angles_deg[i / n_psi];
+    curve.points[i].psi_deg = job.azimuths_deg[i % n_psi];
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.finish();
-  log_info("pst: {:.3g} s ({:.3g} paths/s)", seconds, static_cast<double>(o.rays * directions.size()) / seconds);
+  log_info("pst: {:.3g} s ({:.3g} paths/s)", seconds, static_cast<double>(job.rays * directions.size()) / seconds);
 
-  const nlohmann::json j = json_of(curve, o, receiver, scene, problem.materials, global.seed, seconds);
+  const nlohmann::json j = json_of(curve, job, scene, problem.materials, o.scenario, global.seed, seconds);
   if (!o.out.empty()) {
     write_file_atomically(o.out, [&](std::ostream& s) { s << (out_ext == ".csv" ? csv_of(curve) : j.dump(2) + "\n"); });
     log_info("pst: wrote {}", o.out);
   }
   if (!o.plot.empty()) {
-    write_figure_png(o.plot, pst_plot(curve, o, receiver));
+    write_figure_png(o.plot, pst_plot(curve, o, job));
     log_info("pst: wrote {}", o.plot);
   }
   if (o.json) {
@@ -269,13 +360,21 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
       "Sensor frame: boresight +z out of the entrance; exit aperture (optics clear aperture) = disk of radius\n"
       "--aperture-radius-mm in z = 0; baffle over 0 ≤ z ≤ L; ideal lens in z = 0, focal plane z = −f.\n"
       "Output: CSV theta_deg,psi_deg,pst,pst_err,direct,scattered,order1,order2,order3plus on stdout\n"
-      "(or --out FILE.csv|.json), or one JSON object with --json.");
+      "(or --out FILE.csv|.json), or one JSON object with --json.\n"
+      "--scenario FILE takes the baffle (its mesh file or generator preset), materials, optics (aperture, focal\n"
+      "length), focal_plane mask, pst angles, azimuths, method, rays and max_order from the scenario (as `stray run`\n"
+      "reads it); every flag given explicitly on the command line overrides the scenario's value. The receiver is\n"
+      "--receiver (default exit; a scenario defines both: exit = its aperture, focal = its lens + focal_plane mask).\n"
+      "--baffle and --scenario are exclusive.");
   auto o = std::make_shared<PstOptionsCli>();
   cmd->add_option("--baffle", o->baffle, "Baffle mesh file (any format assimp reads)");
-  cmd->add_option("--scenario", o->scenario, "Scenario file (not implemented yet in pst: refused with exit 2)");
-  cmd->add_option("--angles", o->angles, "Off-axis angles θ as start:stop:step in degrees (inclusive), or one value")
-      ->required();
-  cmd->add_option("--azimuth-deg", o->azimuth_deg, "Source azimuth ψ about the boresight, degrees")->capture_default_str();
+  cmd->add_option("--scenario", o->scenario,
+                  "Scenario file (TOML, `stray run --print-defaults`): baffle, materials, optics, mask and PST settings "
+                  "from it, explicit flags override");
+  cmd->add_option("--angles", o->angles,
+                  "Off-axis angles θ as start:stop:step in degrees (inclusive), or one value; required with --baffle, "
+                  "default pst.angles_deg with --scenario");
+  cmd->add_option("--azimuth-deg", o->azimuth_deg, "Source azimuth ψ about the boresight, degrees (--scenario: default pst.azimuths_deg)")->capture_default_str();
   cmd->add_option("--material", o->materials,
                   "PATTERN=MODEL[:PARAMS], repeatable; models absorber, mirror:R, lambertian:RHO, "
                   "abg:A,B,G[,RHO_LAMBERT]; `*` wildcards, first match wins, every part must match");
@@ -283,27 +382,29 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
       ->check(CLI::IsMember({"exit", "focal"}))
       ->capture_default_str();
   cmd->add_option("--mask", o->mask,
-                  "Focal detector region: none (the 3°×6° field rectangle) or nslit (N-slit, η = 6°, a = 3°)")
+                  "Focal detector region: none (the 3°×6° field rectangle) or nslit (N-slit, η = 6°, a = 3°); --scenario: default "
+                  "focal_plane.mask, with its field and slit dimensions")
       ->check(CLI::IsMember({"none", "nslit"}))
       ->capture_default_str();
   cmd->add_option("--slit-width-deg", o->slit_width_deg,
                   "N-slit width w in degrees (default: from B = 0.54 deg², w = B/(2η + √(η²+a²)))")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--aperture-radius-mm", o->aperture_radius_mm, "Exit-aperture / lens clear radius R, mm")
+  cmd->add_option("--aperture-radius-mm", o->aperture_radius_mm, "Exit-aperture / lens clear radius R, mm (--scenario: default optics.aperture_radius_mm)")
       ->capture_default_str();
-  cmd->add_option("--focal-length-mm", o->focal_length_mm, "Focal length f of the ideal lens, mm (our default choice)")
+  cmd->add_option("--focal-length-mm", o->focal_length_mm, "Focal length f of the ideal lens, mm (our default choice; --scenario: optics.focal_length_mm)")
       ->capture_default_str();
-  cmd->add_option("--rays", o->rays, "Paths per angle")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000'000}))
+  cmd->add_option("--rays", o->rays, "Paths per angle (--scenario: default pst.rays)")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000'000}))
       ->capture_default_str();
   cmd->add_option("--method", o->method,
                   "forward (next-event estimation + MIS), forward-analog (scores only on crossing the receiver), "
-                  "adjoint (paths from the receiver, all angles at once; direct part from a forward order-0 pass)")
+                  "adjoint (paths from the receiver, all angles at once; direct part from a forward order-0 pass); "
+                  "--scenario: default pst.method")
       ->check(CLI::IsMember({"forward", "forward-analog", "adjoint"}))
       ->capture_default_str();
-  cmd->add_option("--max-order", o->max_order, "Maximum number of scatter events per path (cut power is reported)")
+  cmd->add_option("--max-order", o->max_order, "Maximum number of scatter events per path (cut power is reported; --scenario: default pst.max_order)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  cmd->add_option("--units", o->units, "Length unit of the mesh file: mm or m")
+  cmd->add_option("--units", o->units, "Length unit of the mesh file: mm or m (--scenario: overrides baffle.units)")
       ->check(CLI::IsMember({"mm", "m"}))
       ->capture_default_str();
   cmd->add_option("--out", o->out, "Write the curve to FILE (.csv columns as above, or .json)");
@@ -313,7 +414,9 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
                   "--plot: off-axis angle of the field edge marker, deg (default: edge of the field/mask along psi)");
   cmd->add_option("--exclusion-deg", o->exclusion_deg, "--plot: mark this exclusion angle, deg (default: not drawn)");
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
-  cmd->callback([o, &global] { run_pst(*o, global); });
+  cmd->callback([o, cmd, &global] {
+    run_pst(*o, [cmd](const char* flag) { return cmd->count(flag) > 0; }, global);
+  });
 }
 
 const CommandRegistration reg{"pst", 30, &add_pst_command};

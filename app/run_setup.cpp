@@ -30,7 +30,10 @@ auto at_key(const Scenario& s, const std::string& key, F&& fn) -> decltype(fn())
 }
 
 [[noreturn]] void key_error(const Scenario& s, const std::string& key, const std::string& reason) {
-  throw_input_error("{}: key '{}': {}", s.origin(key), key, reason);
+  const std::string at = s.origin(key);
+  if (at == "default" && !s.file().empty())  // a key not given: name the file it is missing from
+    throw_input_error("{}: key '{}' (not given): {}", s.file().string(), key, reason);
+  throw_input_error("{}: key '{}': {}", at, key, reason);
 }
 
 std::vector<double> range_key(const Scenario& s, const std::string& key, std::size_t max_count) {
@@ -83,15 +86,7 @@ void setup_optics(RunSetup& r) {
                           r.aperture_radius_m * kMToMm, r.design->spec.exit_radius_m * kMToMm));
   const double f = r.focal_length_m;
   if (s.string("focal_plane.mask") == "nslit") {
-    geometry::NSlitShape shape;
-    shape.length_rad = deg_to_rad(s.number("focal_plane.slit_length_deg"));
-    shape.spacing_rad = deg_to_rad(s.number("focal_plane.slit_spacing_deg"));
-    const double b_sr = s.number("focal_plane.slit_solid_angle_deg2") * kDegToRad * kDegToRad;
-    shape.width_rad = s.has("focal_plane.slit_width_deg")
-                          ? deg_to_rad(s.number("focal_plane.slit_width_deg"))
-                          : geometry::nslit_width_from_solid_angle(b_sr, shape.length_rad, shape.spacing_rad);
-    if (shape.width_rad >= shape.spacing_rad)
-      key_error(s, "focal_plane.slit_width_deg", "the slit width must be smaller than the slit spacing");
+    const geometry::NSlitShape shape = scenario_slit_shape(s);
     r.focal_mask = geometry::FocalMask::nslit(shape, f);
     // The photomultiplier budget takes the slit from the same numbers (its B from the width).
     r.pmt.band_width_rad = shape.length_rad;
@@ -99,8 +94,7 @@ void setup_optics(RunSetup& r) {
     r.pmt.slit_solid_angle_sr =
         shape.width_rad * (2 * shape.length_rad + std::hypot(shape.length_rad, shape.spacing_rad));
   } else {
-    r.focal_mask = geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(s.number("focal_plane.field_x_deg")) / 2),
-                                                  f * std::tan(deg_to_rad(s.number("focal_plane.field_y_deg")) / 2));
+    r.focal_mask = scenario_field_rectangle(s, f);
   }
   r.exit_receiver = raytrace::Receiver::exit_aperture(r.aperture_radius_m);
   r.focal_receiver = raytrace::Receiver::focal_plane(r.aperture_radius_m, f, r.focal_mask);
@@ -223,6 +217,29 @@ void setup_detector(RunSetup& r) {
 }
 
 }  // namespace
+
+geometry::NSlitShape scenario_slit_shape(const Scenario& s, std::optional<double> width_rad) {
+  geometry::NSlitShape shape;
+  shape.length_rad = deg_to_rad(s.number("focal_plane.slit_length_deg"));
+  shape.spacing_rad = deg_to_rad(s.number("focal_plane.slit_spacing_deg"));
+  const double b_sr = s.number("focal_plane.slit_solid_angle_deg2") * kDegToRad * kDegToRad;
+  shape.width_rad = width_rad                              ? *width_rad
+                    : s.has("focal_plane.slit_width_deg") ? deg_to_rad(s.number("focal_plane.slit_width_deg"))
+                                                          : geometry::nslit_width_from_solid_angle(b_sr, shape.length_rad,
+                                                                                                   shape.spacing_rad);
+  if (shape.width_rad >= shape.spacing_rad) {
+    if (width_rad) throw_input_error("slit width {} deg must be smaller than the slit spacing {} deg",
+                                     rad_to_deg(shape.width_rad), rad_to_deg(shape.spacing_rad));
+    key_error(s, "focal_plane.slit_width_deg", "the slit width must be smaller than the slit spacing");
+  }
+  return shape;
+}
+
+geometry::FocalMask scenario_field_rectangle(const Scenario& s, double focal_length_m) {
+  const double f = focal_length_m;
+  return geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(s.number("focal_plane.field_x_deg")) / 2),
+                                        f * std::tan(deg_to_rad(s.number("focal_plane.field_y_deg")) / 2));
+}
 
 RunSetup setup_run(const Scenario& scenario, bool quick, std::uint64_t seed) {
   RunSetup r;

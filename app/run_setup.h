@@ -71,4 +71,10 @@ struct RunSetup {
 // Throws InputError naming the key and where it was given.
 RunSetup setup_run(const Scenario& scenario, bool quick, std::uint64_t seed);
 
+// The scenario's N-slit (focal_plane.slit_*; the width from slit_width_deg or the solid angle B),
+// or with `width_rad` that width instead (an override: an error then names no scenario key).
+geometry::NSlitShape scenario_slit_shape(const Scenario& s, std::optional<double> width_rad = std::nullopt);
+// The scenario's field rectangle (focal_plane.field_x_deg × field_y_deg) on a focal plane at f.
+geometry::FocalMask scenario_field_rectangle(const Scenario& s, double focal_length_m);
+
 }  // namespace stray::app

@@ -2,7 +2,11 @@
 // physically bounded curve (PST ≤ 1 on the exit receiver; a bare absorbing tube has only direct
 // light), bit-identical results for --threads 1 and 2 (per-path seeding, fixed-order reduction:
 // the JSON matches except for the wall time), and exit status 2 with a message naming the
-// flag/part/file on bad input, leaving no output file behind.
+// flag/part/file on bad input, leaving no output file behind. `pst --scenario` reads the baffle,
+// materials, optics, mask, angles, method, rays and max order from the scenario and traces the
+// same problem as the equivalent --baffle flags: with the same seed the estimator draws the same
+// counter-seeded paths, so every number (JSON and CSV) is identical; an explicit flag overrides
+// the scenario; --baffle with --scenario, a bad scenario key or a missing scenario mesh exit 2.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -140,6 +144,99 @@ TEST(PstCli, BadInputExitsTwoNamingTheCauseAndLeavesNoFile) {
   const CliRun bad_ext = run("pst --baffle " + mesh.string() + " --material '*=absorber' --angles 0 --out " + (dir / "x.png").string());
   EXPECT_EQ(bad_ext.code, 2);
   EXPECT_FALSE(fs::exists(dir / "x.png"));
+  fs::remove_all(dir);
+}
+
+// The scenario of the tube mesh of write_tube_obj (in the same folder): the defaults of the pst
+// flags except the materials, rays and angles, so that the --baffle run below is the same problem.
+fs::path write_tube_scenario(const fs::path& dir, const std::string& extra = "") {
+  const fs::path path = dir / "tube.toml";
+  std::ofstream(path) << "[baffle]\nmesh = \"tube.obj\"\nunits = \"mm\"\n\n"
+                         "[materials]\nassign = [\"vane_*=abg:0.002,0.01,2\", \"*=lambertian:0.04\"]\n\n"
+                         "[optics]\naperture_radius_mm = 28.0\nfocal_length_mm = 100.0\n\n"
+                         "[pst]\nangles_deg = \"10:40:15\"\nmethod = \"forward\"\nrays = 3000\nmax_order = 6\n"
+                         "exclusion_angle_deg = 30.0\n"
+                      << extra;
+  return path;
+}
+
+const std::string kTubeFlags = " --material 'vane_*=abg:0.002,0.01,2' --material '*=lambertian:0.04' ";
+
+nlohmann::json numbers_of(const CliRun& r) {
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"seconds", "scenario", "baffle"}) j.erase(k);
+  return j;
+}
+
+TEST(PstCli, ScenarioEqualsTheSameBaffleFlags) {
+  const fs::path dir = scratch();
+  const fs::path mesh = write_tube_obj(dir), scenario = write_tube_scenario(dir);
+  // Exit receiver, forward estimator; the angles default to the scenario's pst.angles_deg.
+  const CliRun a = run("pst --scenario " + scenario.string() + " --json");
+  const CliRun b = run("pst --baffle " + mesh.string() + kTubeFlags + "--angles 10:40:15 --rays 3000 --method forward --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out);
+  EXPECT_EQ(ja["scenario"], scenario.string());
+  ASSERT_EQ(ja["points"].size(), 3u);
+  EXPECT_GT(ja["points"][0]["pst"].get<double>(), 0.0);
+  EXPECT_EQ(numbers_of(a).dump(), numbers_of(b).dump());
+  // The CSV file, byte for byte.
+  const CliRun c = run("pst --scenario " + scenario.string() + " --out " + (dir / "a.csv").string());
+  const CliRun d = run("pst --baffle " + mesh.string() + kTubeFlags + "--angles 10:40:15 --rays 3000 --out " + (dir / "b.csv").string());
+  ASSERT_EQ(c.code, 0) << c.err;
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_EQ(stray::test::slurp(dir / "a.csv"), stray::test::slurp(dir / "b.csv"));
+  fs::remove_all(dir);
+}
+
+TEST(PstCli, ScenarioFocalNSlitWithOverridesAndPlot) {
+  const fs::path dir = scratch();
+  const fs::path mesh = write_tube_obj(dir), scenario = write_tube_scenario(dir);
+  // The scenario's focal plane is the default N-slit (η = 6°, a = 3°, B = 0.54 deg²), as
+  // --mask nslit; --method, --rays and --angles on the command line override the scenario.
+  const CliRun a = run("pst --scenario " + scenario.string() +
+                       " --receiver focal --method adjoint --rays 4000 --angles 0:30:10 --json --plot " +
+                       (dir / "p.png").string());
+  const CliRun b = run("pst --baffle " + mesh.string() + kTubeFlags +
+                       "--receiver focal --mask nslit --method adjoint --rays 4000 --angles 0:30:10 --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out);
+  EXPECT_EQ(ja["method"], "adjoint");
+  EXPECT_EQ(ja["rays"], 4000);
+  EXPECT_EQ(ja["points"].size(), 4u);
+  EXPECT_EQ(numbers_of(a).dump(), numbers_of(b).dump());
+  EXPECT_EQ(stray::test::slurp(dir / "p.png").substr(1, 3), "PNG");
+  fs::remove_all(dir);
+}
+
+TEST(PstCli, ScenarioBadInputExitsTwo) {
+  const fs::path dir = scratch();
+  const fs::path mesh = write_tube_obj(dir), scenario = write_tube_scenario(dir);
+  const fs::path out = dir / "pst.csv";
+  CliRun r = run("pst --scenario " + scenario.string() + " --baffle " + mesh.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--baffle"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--scenario"), std::string::npos) << r.err;
+  const fs::path bad_key = dir / "bad_key.toml";
+  std::ofstream(bad_key) << "[pst]\nrays = 100\nraze = 3\n";
+  r = run("pst --scenario " + bad_key.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad_key.toml:3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("raze"), std::string::npos) << r.err;
+  const fs::path bad_mesh = dir / "bad_mesh.toml";
+  std::ofstream(bad_mesh) << "[baffle]\nmesh = \"nope.obj\"\n[pst]\nexclusion_angle_deg = 30.0\n";
+  r = run("pst --scenario " + bad_mesh.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("nope.obj"), std::string::npos) << r.err;
+  r = run("pst --scenario " + scenario.string() + " --material 'tube=absorber' --out " + out.string());
+  EXPECT_EQ(r.code, 2);  // vane_1 unmatched by the overriding rules
+  EXPECT_NE(r.err.find("vane_1"), std::string::npos) << r.err;
+  r = run("pst --baffle " + mesh.string() + kTubeFlags + "--out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--angles"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }
 
