@@ -1,13 +1,17 @@
 // stray sweep: baffle design evaluation (issue 8). Regenerates the baffle for every combination of
-// `--vary KEY=A:B:STEP` (generator keys of baffle.set), traces each PST curve with the scenario's
-// estimator and ranks the variants by a figure of merit:
+// `--vary KEY=A:B:STEP` (generator keys of baffle.set), or evaluates a list of mesh files
+// (`--meshes FILE...`, each imported as the scenario's baffle.mesh with its baffle.units and
+// materials), traces each PST curve with the scenario's estimator and ranks the variants by a
+// figure of merit:
 //   pst-exit / pst-focal  PST at --at-deg (default: the scenario's exclusion angle), lower is better
 //   elevation             lowest mounting elevation of the albedo case grid meeting the exit
 //                         requirement at --altitude-km (default: the first altitude), lower is better
 //   focal                 worst Earth-albedo focal irradiance over the albedo cases, lower is better
 // Writes DIR/sweep.csv, sweep.md (ranked table), pst_overlay.png, summary.json and the best
 // variant's mesh DIR/best_baffle.obj, through DIR.tmp renamed at the end. A combination the builder
-// refuses (impossible geometry) is listed as invalid with the builder's reason, not ranked.
+// refuses (impossible geometry) is listed as invalid with the builder's reason, not ranked; a mesh
+// file that cannot be used (unreadable, a part no material rule matches) is an InputError naming
+// the file, raised while every variant is set up, before any tracing or output.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -41,7 +45,7 @@ using nlohmann::json;
 
 struct SweepOptions {
   std::string scenario;
-  std::vector<std::string> vary, sets;
+  std::vector<std::string> vary, sets, meshes;
   std::string rank = "pst-exit";
   double at_deg = -1;
   double altitude_km = -1;
@@ -56,6 +60,7 @@ struct Axis {
 
 struct Variant {
   std::vector<double> values;
+  std::string mesh_file;  // --meshes: the variant's file
   bool valid = false;
   std::string reason;
   double figure = std::numeric_limits<double>::infinity();
@@ -78,6 +83,14 @@ std::string toml_table(const std::map<std::string, std::string>& t) {
   return fmt::format("{{{}}}", fmt::join(items, ", "));
 }
 
+// A CSV cell: quoted (quotes doubled) when it holds a comma or a quote.
+std::string csv_cell(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
   Scenario base = o.scenario.empty() ? Scenario::defaults() : Scenario::load(o.scenario);
   for (const auto& kv : o.sets) {
@@ -85,7 +98,12 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
     if (eq == std::string::npos || eq == 0) throw_input_error("--set '{}': expected KEY=VALUE", kv);
     base.set(kv.substr(0, eq), kv.substr(eq + 1));
   }
-  if (base.has("baffle.mesh")) throw_input_error("sweep: the scenario gives baffle.mesh; a sweep regenerates the baffle");
+  const bool by_mesh = !o.meshes.empty();
+  if (by_mesh && !o.vary.empty()) throw_input_error("--vary and --meshes are exclusive: vary generator keys or list mesh files");
+  if (!by_mesh && o.vary.empty())
+    throw_input_error("sweep: give --vary KEY=START:STOP:STEP (generator keys) or --meshes FILE [FILE ...]");
+  if (!by_mesh && base.has("baffle.mesh"))
+    throw_input_error("sweep: the scenario gives baffle.mesh; --vary regenerates the baffle (use --meshes FILE... to compare meshes)");
   std::vector<Axis> axes;
   for (const auto& v : o.vary) {
     const auto eq = v.find('=');
@@ -96,10 +114,9 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
       throw_input_error("--vary {}: not a baffle generator key (see stray baffle generate --help)", a.key);
     axes.push_back(std::move(a));
   }
-  if (axes.empty()) throw_input_error("sweep: give at least one --vary KEY=START:STOP:STEP");
-  std::size_t combos = 1;
+  std::size_t combos = by_mesh ? o.meshes.size() : 1;
   for (const auto& a : axes) combos *= a.values.size();
-  if (combos > 500) throw_input_error("--vary: {} combinations (at most 500)", combos);
+  if (combos > 500) throw_input_error("{}: {} variants (at most 500)", by_mesh ? "--meshes" : "--vary", combos);
   const fs::path dir = o.out;
   if (fs::exists(dir) && !fs::is_directory(dir)) throw_input_error("--out {}: exists and is not a folder", o.out);
 
@@ -110,36 +127,59 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
   if (o.rank == "elevation" && std::find(base_setup.altitudes_km.begin(), base_setup.altitudes_km.end(), at_altitude) ==
                                    base_setup.altitudes_km.end())
     throw_input_error("--altitude-km {}: not one of the scenario's albedo altitudes", at_altitude);
+
+  // --meshes: every file set up (imported, materials matched) before anything is traced.
+  std::vector<std::optional<RunSetup>> prepared(combos);
+  std::vector<Variant> variants(combos);
+  if (by_mesh) {
+    for (std::size_t i = 0; i < combos; ++i) {
+      const std::string& file = o.meshes[i];
+      variants[i].mesh_file = file;
+      Scenario s = base;
+      s.set("baffle.mesh", json(fs::absolute(file).string()).dump());  // a TOML basic string
+      s.set("baffle.set", "{}");
+      if (!base.has("pst.exclusion_angle_deg"))  // the base scenario's (generator's) exclusion angle
+        s.set("pst.exclusion_angle_deg", fmt::format("{}", base_setup.exclusion_angle_deg));
+      try {
+        prepared[i] = setup_run(s, o.quick, global.seed);
+      } catch (const InputError& e) {
+        throw_input_error("--meshes {}: {}", file, e.what());
+      }
+    }
+  }
   const bool need_albedo = o.rank == "elevation" || o.rank == "focal";
   std::vector<AlbedoCase> spectra;
   if (need_albedo) {
     log_info("sweep: albedo spectra of {} case(s)", base_setup.altitudes_km.size() * base_setup.elevations_deg.size());
     spectra = albedo_spectra(base_setup);
   }
-
-  std::vector<Variant> variants(combos);
   for (std::size_t i = 0; i < combos; ++i) {
     Variant& v = variants[i];
-    std::size_t rest = i;
-    Scenario s = base;
-    auto table = s.table("baffle.set");
-    for (auto it = axes.rbegin(); it != axes.rend(); ++it) {
-      const double x = it->values[rest % it->values.size()];
-      rest /= it->values.size();
-      v.values.insert(v.values.begin(), x);
-      table[it->key] = fmt::format("{}", x);
-    }
-    s.set("baffle.set", toml_table(table));
-    std::vector<std::string> label;
-    for (std::size_t k = 0; k < axes.size(); ++k) label.push_back(fmt::format("{}={}", axes[k].key, v.values[k]));
-    log_info("sweep: [{}/{}] {}", i + 1, combos, fmt::join(label, " "));
     std::optional<RunSetup> setup;
-    try {
-      setup = setup_run(s, o.quick, global.seed);
-    } catch (const InputError& e) {
-      v.reason = e.what();
-      log_info("sweep:   invalid: {}", v.reason);
-      continue;
+    if (by_mesh) {
+      log_info("sweep: [{}/{}] mesh {}", i + 1, combos, v.mesh_file);
+      setup = std::move(prepared[i]);
+    } else {
+      std::size_t rest = i;
+      Scenario s = base;
+      auto table = s.table("baffle.set");
+      for (auto it = axes.rbegin(); it != axes.rend(); ++it) {
+        const double x = it->values[rest % it->values.size()];
+        rest /= it->values.size();
+        v.values.insert(v.values.begin(), x);
+        table[it->key] = fmt::format("{}", x);
+      }
+      s.set("baffle.set", toml_table(table));
+      std::vector<std::string> label;
+      for (std::size_t k = 0; k < axes.size(); ++k) label.push_back(fmt::format("{}={}", axes[k].key, v.values[k]));
+      log_info("sweep: [{}/{}] {}", i + 1, combos, fmt::join(label, " "));
+      try {
+        setup = setup_run(s, o.quick, global.seed);
+      } catch (const InputError& e) {
+        v.reason = e.what();
+        log_info("sweep:   invalid: {}", v.reason);
+        continue;
+      }
     }
     v.valid = true;
     v.mesh = setup->mesh;
@@ -195,6 +235,7 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
 
   // Outputs.
   std::string csv = "rank,";
+  if (by_mesh) csv += "mesh,";
   for (const auto& a : axes) csv += a.key + ",";
   csv += fmt::format("valid,figure_{},pst_exit_at_{}_deg,exit_at_highest_elevation_w_m2,pst_exit_at_err,required_elevation_deg_at_{}_km,worst_focal_w_m2,reason\n",
                      o.rank, at_deg, at_altitude);
@@ -205,6 +246,7 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
     const Variant& v = variants[i];
     ++rank;
     std::string line = v.valid ? fmt::format("{},", rank) : std::string(",");
+    if (by_mesh) line += csv_cell(v.mesh_file) + ",";
     for (double x : v.values) line += fmt::format("{},", x);
     line += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.4g},{},{:.9g},\"{}\"\n", v.valid ? 1 : 0, v.valid ? v.figure : 0.0,
                         v.pst_exit_at, v.exit_at_top_w_m2,
@@ -212,6 +254,7 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
                         v.worst_focal_w_m2, v.reason);
     csv += line;
     json j = {{"valid", v.valid}, {"values", v.values}};
+    if (by_mesh) j["mesh"] = v.mesh_file;
     if (v.valid) {
       j["rank"] = rank;
       j["figure"] = v.figure;
@@ -228,17 +271,21 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
                     o.scenario.empty() ? "built-in default" : o.scenario, global.seed,
                     base_setup.pst_options.paths_per_angle, base_setup.quick ? " (quick)" : "", at_deg, at_altitude);
   md += "| rank |";
+  if (by_mesh) md += " mesh |";
   for (const auto& a : axes) md += " " + a.key + " |";
   md += " figure | PST exit at θ | required φ [°] | note |\n|---|";
-  for (std::size_t k = 0; k < axes.size(); ++k) md += "---|";
+  for (std::size_t k = 0; k < axes.size() + (by_mesh ? 1 : 0); ++k) md += "---|";
   md += "---|---|---|---|\n";
   rank = 0;
   for (auto i : order) {
     const Variant& v = variants[i];
     md += v.valid ? fmt::format("| {} |", ++rank) : std::string("| – |");
+    if (by_mesh) md += fmt::format(" `{}` |", v.mesh_file);
     for (double x : v.values) md += fmt::format(" {} |", x);
     md += v.valid ? fmt::format(" {} | {:.3g} ± {:.2g} | {} | |\n", figure_text(v), v.pst_exit_at, v.pst_exit_at_err,
-                                v.required_elevation_deg ? fmt::format("{}", *v.required_elevation_deg) : "not met")
+                                v.required_elevation_deg ? fmt::format("{}", *v.required_elevation_deg)
+                                : need_albedo            ? std::string("not met")
+                                                         : std::string("– (--rank elevation|focal)"))
                   : fmt::format(" | | | invalid: {} |\n", v.reason);
   }
   const Variant& best = variants[order.front()];
@@ -250,6 +297,7 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
     if (!v.valid) break;
     sensor::PstCurve c;
     std::vector<std::string> label;
+    if (by_mesh) label.push_back(fs::path(v.mesh_file).filename().string());
     for (std::size_t k = 0; k < axes.size(); ++k) label.push_back(fmt::format("{}={}", axes[k].key, v.values[k]));
     c.label = fmt::format("#{} {}", r + 1, fmt::join(label, " "));
     for (const auto& p : v.curve.points)
@@ -261,9 +309,10 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
     c.marker = sensor::Marker::none;
     plot.curves.push_back(c);
   }
-  const json summary = {{"version", kVersion}, {"seed", global.seed}, {"rank_by", o.rank}, {"at_deg", at_deg},
+  json summary = {{"version", kVersion}, {"seed", global.seed}, {"rank_by", o.rank}, {"at_deg", at_deg},
                         {"altitude_km", at_altitude}, {"keys", [&] { json k = json::array(); for (auto& a : axes) k.push_back(a.key); return k; }()},
                         {"best_values", best.values}, {"variants", jv}};
+  if (by_mesh) summary["best_mesh"] = best.mesh_file;
 
   const fs::path tmp = fs::path(dir.string() + ".tmp");
   std::error_code ec;
@@ -292,10 +341,16 @@ void add_sweep_command(CLI::App& parent, const GlobalOptions& global) {
   auto* cmd = parent.add_subcommand(
       "sweep",
       "Baffle design sweep: regenerate the baffle for every combination of --vary KEY=A:B:STEP (generator keys),\n"
-      "trace each PST curve and rank the variants; writes sweep.md/csv, pst_overlay.png and best_baffle.obj in DIR.");
+      "or evaluate a list of mesh files (--meshes FILE [FILE ...], each imported as the scenario's baffle.mesh with\n"
+      "its baffle.units and materials; the exclusion angle is the scenario's pst.exclusion_angle_deg or its generated\n"
+      "baffle's), trace each PST curve and rank the variants; writes sweep.md/csv, pst_overlay.png and best_baffle.obj\n"
+      "in DIR. --vary and --meshes are exclusive; give the SCENARIO before --meshes (it takes every following word).");
   auto o = std::make_shared<SweepOptions>();
   cmd->add_option("scenario", o->scenario, "Scenario file (default: the built-in default scenario)");
-  cmd->add_option("--vary", o->vary, "KEY=START:STOP:STEP over a baffle generator key, repeatable")->required();
+  auto* vary = cmd->add_option("--vary", o->vary, "KEY=START:STOP:STEP over a baffle generator key, repeatable");
+  cmd->add_option("--meshes", o->meshes,
+                  "Mesh files to compare (any format assimp reads), one variant each; a file that cannot be used exits 2")
+      ->excludes(vary);
   cmd->add_option("--rank", o->rank, "Figure of merit: pst-exit, pst-focal, elevation, focal (all: lower is better)")
       ->check(CLI::IsMember({"pst-exit", "pst-focal", "elevation", "focal"}))
       ->capture_default_str();
