@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -22,6 +23,7 @@ struct ChunkTally {
   double direct_w = 0.0, scattered_w = 0.0;
 };
 
+
 }  // namespace
 
 double FocalMapResult::integral_w() const {
@@ -30,28 +32,38 @@ double FocalMapResult::integral_w() const {
   return sum * pixel_area_m2();
 }
 
-FocalMapResult estimate_focal_map(const PstProblem& problem, const SourceDirection& direction,
-                                  const PstOptions& options, const FocalMapSpec& spec) {
+namespace {
+
+// Traces paths [first, last) into `tally`, telling `hook` of every score.
+using BlockTracer = std::function<void(std::uint64_t first, std::uint64_t last, Tally& tally, const ForwardScoreHook* hook)>;
+
+PstProblem map_problem(const PstProblem& problem, const FocalMapSpec& spec) {
   STRAY_CHECK(problem.scene != nullptr);
   STRAY_CHECK(problem.materials.size() == problem.scene->part_count());
   STRAY_CHECK(problem.receiver.kind() == Receiver::Kind::focal);
   STRAY_CHECK(spec.cols > 0 && spec.rows > 0 && spec.width_m > 0 && spec.height_m > 0);
-  STRAY_CHECK(options.max_order >= 0 && options.paths_per_angle > 0);
-
-  const double hx = spec.width_m / 2, hy = spec.height_m / 2;
   PstProblem mapped = problem;
   mapped.receiver = Receiver::focal_plane(problem.receiver.aperture_radius_m(), problem.receiver.focal_length_m(),
-                                          geometry::FocalMask::rectangle(hx, hy));
-  const Receiver& receiver = mapped.receiver;
-  const CollimatedSource source(direction, problem.scene->vertices_m(), receiver.aperture_radius_m());
+                                          geometry::FocalMask::rectangle(spec.width_m / 2, spec.height_m / 2));
+  return mapped;
+}
 
-  const std::size_t parts = problem.scene->part_count();
+// The one mechanism of both maps: blocks of kPathsPerBlock paths traced by `trace`, their scores
+// binned into per-chunk rasters (chunks of consecutive blocks, fixed by N only) merged in chunk
+// order, block tallies merged in block order.
+FocalMapResult map_paths(const PstProblem& mapped, const PstOptions& options, const FocalMapSpec& spec,
+                         const BlockTracer& trace, double theta_deg, double psi_deg) {
+  STRAY_CHECK(options.max_order >= 0 && options.paths_per_angle > 0);
+  const Receiver& receiver = mapped.receiver;
+  const double hx = spec.width_m / 2, hy = spec.height_m / 2;
+  const std::size_t parts = mapped.scene->part_count();
   const std::uint64_t n_paths = options.paths_per_angle;
   const std::size_t n_blocks = static_cast<std::size_t>((n_paths + kPathsPerBlock - 1) / kPathsPerBlock);
   const std::size_t blocks_per_chunk = (n_blocks + kMaxChunks - 1) / kMaxChunks;
   const std::size_t n_chunks = (n_blocks + blocks_per_chunk - 1) / blocks_per_chunk;
   const std::size_t pixels = static_cast<std::size_t>(spec.cols) * static_cast<std::size_t>(spec.rows);
-  // Watts per unit score: s·A_map/N for E_in = 1 W/m² (A_map = the receiver's averaging area).
+  // Watts per unit score: s·A_map/N (A_map = the receiver's averaging area; s in the source's
+  // irradiance unit, W/m² for E_in = 1 W/m² or for mixture weights in W/m²).
   const double watts_per_score = receiver.averaging_area_m2() / static_cast<double>(n_paths);
   const double px_w = spec.width_m / spec.cols, px_h = spec.height_m / spec.rows;
 
@@ -76,7 +88,7 @@ FocalMapResult estimate_focal_map(const PstProblem& problem, const SourceDirecti
       for (std::size_t block = first_block; block < last_block; ++block) {
         const std::uint64_t first = block * kPathsPerBlock;
         const std::uint64_t last = std::min(n_paths, first + kPathsPerBlock);
-        trace_forward_paths(mapped, source, 0, first, last, options, block_tallies[block], &hook);
+        trace(first, last, block_tallies[block], &hook);
         const std::size_t finished = ++done;
         if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(n_blocks));
       }
@@ -96,9 +108,31 @@ FocalMapResult estimate_focal_map(const PstProblem& problem, const SourceDirecti
   for (double& e : result.irradiance_w_m2) e /= pixel_area;
   Tally total(options.max_order, parts);
   for (const Tally& t : block_tallies) total.merge(t);
-  result.pst = finalize(total, rad_to_deg(direction.theta_rad), rad_to_deg(direction.psi_rad),
-                        problem.scene->part_names());
+  result.pst = finalize(total, theta_deg, psi_deg, mapped.scene->part_names());
   return result;
+}
+
+}  // namespace
+
+FocalMapResult estimate_focal_map(const PstProblem& problem, const SourceDirection& direction,
+                                  const PstOptions& options, const FocalMapSpec& spec) {
+  const PstProblem mapped = map_problem(problem, spec);
+  const CollimatedSource source(direction, problem.scene->vertices_m(), mapped.receiver.aperture_radius_m());
+  const BlockTracer trace = [&](std::uint64_t first, std::uint64_t last, Tally& tally, const ForwardScoreHook* hook) {
+    trace_forward_paths(mapped, source, 0, first, last, options, tally, hook);
+  };
+  return map_paths(mapped, options, spec, trace, rad_to_deg(direction.theta_rad), rad_to_deg(direction.psi_rad));
+}
+
+FocalMapResult estimate_focal_map_mixture(const PstProblem& problem, std::span<const SourceDirection> directions,
+                                          std::span<const double> weights, const PstOptions& options,
+                                          const FocalMapSpec& spec) {
+  const PstProblem mapped = map_problem(problem, spec);
+  const MixtureSource source(mapped, directions, weights);
+  const BlockTracer trace = [&](std::uint64_t first, std::uint64_t last, Tally& tally, const ForwardScoreHook* hook) {
+    trace_forward_mixture_paths(mapped, source, first, last, options, tally, hook);
+  };
+  return map_paths(mapped, options, spec, trace, 0.0, 0.0);
 }
 
 }  // namespace stray::raytrace
