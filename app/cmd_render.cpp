@@ -4,7 +4,12 @@
 // `--pst-map`: ray-trace the focal-plane map of a collimated source at (θ, ψ) through a baffle
 // (raytrace/focal_map.h; E_in = 1 W/m², so each pixel is a local PST) and write it with
 // write_focal_map: map.png + map.tiff + map.json, the N-slit outline of `stray pst --mask nslit`.
-// `--scenario` rendering (the Earth source) is refused for now.
+// `--scenario FILE`: the focal-plane map of the Earth source of the scenario's albedo case (its
+// first altitude and elevation, or --altitude-km/--elevation-deg), read by setup_run (the same
+// interpreter as `stray run`): the sunlit visible cells as collimated sources carrying their
+// normal irradiance E_n,k (albedo/earth_source.h), traced through the scenario's baffle and ideal
+// lens (raytrace::estimate_focal_map_mixture), each pixel in W/m²; the outline is the scenario's
+// focal mask. Writes OUT.png, OUT.tiff, OUT.json as --pst-map.
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -15,9 +20,14 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "albedo/albedo_scene.h"
+#include "albedo/earth_source.h"
+#include "albedo/entrance_irradiance.h"
 #include "app/command_registry.h"
 #include "app/log.h"
 #include "app/plot_output.h"
+#include "app/run_setup.h"
+#include "app/scenario.h"
 #include "geometry/error.h"
 #include "geometry/focal_mask.h"
 #include "geometry/mesh_io.h"
@@ -44,7 +54,20 @@ struct RenderOptions {
   std::vector<std::string> materials;
   int pixels = 256, max_order = 6;
   std::uint64_t rays = 100'000;
+  // --scenario (Earth source)
+  std::optional<double> altitude_km, elevation_deg;
+  CLI::Option* max_order_opt = nullptr;
 };
+
+// Checks of the map flags shared by --pst-map and --scenario (before any tracing).
+void check_map_flags(const RenderOptions& o) {
+  if (o.pixels < 8 || o.pixels > 4096) throw_input_error("--pixels {}: must be between 8 and 4096", o.pixels);
+  if (!(o.size_mm >= 0 && std::isfinite(o.size_mm))) throw_input_error("--size-mm {}: must be positive", o.size_mm);
+  if (std::filesystem::path(o.out).extension() != ".png")
+    throw_input_error("--out {}: the map image must be a .png file", o.out);
+  if (o.dynamic_range_decades < 0)
+    throw_input_error("--dynamic-range-decades {}: must be positive (or 0 for the full range)", o.dynamic_range_decades);
+}
 
 geometry::FocalMask nslit_mask(const RenderOptions& o, double focal_length_m) {
   const double eta = deg_to_rad(o.slit_length_deg), a = deg_to_rad(o.slit_spacing_deg);
@@ -67,6 +90,23 @@ std::pair<double, double> parse_pair(const std::string& text, const std::string&
   }
 }
 
+// A log colour scale needs two distinct positive values; a map whose light all sits in pixels of
+// one value (e.g. the direct spot of a bare tube in one pixel) gets three decades below it.
+void fit_single_valued_range(const sensor::FocalRaster& raster, double f_m, sensor::FocalMapStyle& style) {
+  const sensor::FocalRasterCalibration pre = sensor::calibration_of(raster, f_m);
+  if (!style.range_w_m2 && pre.max_w_m2 > 0 && !(pre.max_w_m2 > pre.min_positive_w_m2))
+    style.range_w_m2 = std::pair{pre.max_w_m2 * 1e-3, pre.max_w_m2};
+}
+
+sensor::FocalRaster raster_of(const raytrace::FocalMapResult& map) {
+  const raytrace::FocalMapSpec& spec = map.spec;
+  sensor::FocalRaster raster = sensor::FocalRaster::zeros(spec.cols, spec.rows, spec.width_m, spec.height_m);
+  if (map.irradiance_w_m2.empty()) return raster;
+  for (int row = 0; row < spec.rows; ++row)
+    for (int col = 0; col < spec.cols; ++col) raster.irradiance_w_m2(row, col) = static_cast<float>(map.at(row, col));
+  return raster;
+}
+
 void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   namespace fs = std::filesystem;
   // Validate everything before tracing (and long before writing).
@@ -79,15 +119,11 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   if (!std::isfinite(o.psi_deg)) throw_input_error("--psi-deg: must be finite");
   if (o.materials.empty())
     throw_input_error("--material: no material rule given; map every part, e.g. --material '*=lambertian:0.04'");
-  if (o.pixels < 8 || o.pixels > 4096) throw_input_error("--pixels {}: must be between 8 and 4096", o.pixels);
-  if (!(o.size_mm >= 0 && std::isfinite(o.size_mm))) throw_input_error("--size-mm {}: must be positive", o.size_mm);
+  check_map_flags(o);
   if (!(o.aperture_radius_mm > 0 && std::isfinite(o.aperture_radius_mm)))
     throw_input_error("--aperture-radius-mm {}: must be positive and finite", o.aperture_radius_mm);
   if (!(o.focal_length_mm > 0 && std::isfinite(o.focal_length_mm)))
     throw_input_error("--focal-length-mm {}: must be positive and finite", o.focal_length_mm);
-  if (fs::path(o.out).extension() != ".png") throw_input_error("--out {}: the map image must be a .png file", o.out);
-  if (o.dynamic_range_decades < 0)
-    throw_input_error("--dynamic-range-decades {}: must be positive (or 0 for the full range)", o.dynamic_range_decades);
   std::optional<std::pair<double, double>> range;
   if (!o.range.empty()) range = parse_pair(o.range, "--range-w-m2");
   const cv::Size size = parse_plot_size(o.size, "--size");
@@ -121,9 +157,7 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   const raytrace::FocalMapResult map = raytrace::estimate_focal_map(problem, dir, options, spec);
   progress.finish();
 
-  sensor::FocalRaster raster = sensor::FocalRaster::zeros(spec.cols, spec.rows, spec.width_m, spec.height_m);
-  for (int row = 0; row < spec.rows; ++row)
-    for (int col = 0; col < spec.cols; ++col) raster.irradiance_w_m2(row, col) = static_cast<float>(map.at(row, col));
+  const sensor::FocalRaster raster = raster_of(map);
   sensor::FocalMapStyle style;
   style.title = o.title.empty() ? fmt::format("{}: θ = {:g}°, ψ = {:g}°, {} rays", fs::path(o.baffle).filename().string(),
                                               theta, o.psi_deg, o.rays)
@@ -132,13 +166,13 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   style.focal_length_m = f_m;
   style.mask = mask;
   style.range_w_m2 = range;
-  // A log colour scale needs two distinct positive values; a map whose light all sits in pixels of
-  // one value (e.g. the direct spot of a bare tube in one pixel) gets three decades below it.
-  const sensor::FocalRasterCalibration pre = sensor::calibration_of(raster, f_m);
-  if (!range && pre.max_w_m2 > 0 && !(pre.max_w_m2 > pre.min_positive_w_m2))
-    style.range_w_m2 = std::pair{pre.max_w_m2 * 1e-3, pre.max_w_m2};
+  fit_single_valued_range(raster, f_m, style);
   if (o.dynamic_range_decades > 0) style.dynamic_range_decades = o.dynamic_range_decades;
-  const sensor::FocalRasterCalibration k = write_focal_map(o.out, raster, style, size);
+  const std::string description =
+      fmt::format("a collimated source at theta = {:g} deg, psi = {:g} deg with E_in = 1 W/m2 on a plane normal to it "
+                  "(so each pixel is a local PST), traced through {} with {} forward paths (seed {})",
+                  theta, o.psi_deg, fs::path(o.baffle).filename().string(), o.rays, global.seed);
+  const sensor::FocalRasterCalibration k = write_focal_map(o.out, raster, style, size, description);
   const double power_w = map.direct_power_w + map.scattered_power_w;
   log_info("render: wrote {} (+ .tiff, .json), {}x{} px over {:.4g} mm, E_in = 1 W/m²: landing power {:.4g} W "
            "(direct {:.4g} W, scattered {:.4g} W), map integral {:.4g} W",
@@ -155,15 +189,115 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
                               {"scattered_power_w", map.scattered_power_w},
                               {"map_pst", map.pst.pst.mean},
                               {"map_pst_err", map.pst.pst.std_error},
-                              {"map", calibration_json(k)}};
+                              {"map", calibration_json(k, description)}};
+    fmt::print("{}\n", j.dump());
+  }
+}
+
+void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
+  namespace fs = std::filesystem;
+  if (!o.map.empty() || o.pst_map) throw_input_error("--scenario: cannot be combined with --map or --pst-map");
+  if (!o.baffle.empty() || !o.materials.empty() || o.theta_deg)
+    throw_input_error("--scenario: the baffle, materials and source come from the scenario (drop --baffle, "
+                      "--material, --theta-deg)");
+  check_map_flags(o);
+  std::optional<std::pair<double, double>> range;
+  if (!o.range.empty()) range = parse_pair(o.range, "--range-w-m2");
+  const cv::Size size = parse_plot_size(o.size, "--size");
+  if (o.altitude_km && !(std::isfinite(*o.altitude_km) && *o.altitude_km > 0))
+    throw_input_error("--altitude-km {}: must be a positive altitude", *o.altitude_km);
+  if (o.elevation_deg && !(std::isfinite(*o.elevation_deg) && std::abs(*o.elevation_deg) <= 90))
+    throw_input_error("--elevation-deg {}: must be within -90..90", *o.elevation_deg);
+
+  const RunSetup setup = setup_run(Scenario::load(o.scenario), false, global.seed);
+  const double h_km = o.altitude_km.value_or(setup.altitudes_km.front());
+  const double phi_deg = o.elevation_deg.value_or(setup.elevations_deg.front());
+  const albedo::AlbedoScene earth =
+      albedo::orbit_frame_scene(setup.earth_radius_m, h_km * kKmToM, deg_to_rad(phi_deg), setup.sun_theta_rad,
+                                setup.sun_phi_rad, {}, setup.solar_w_m2);
+  albedo::IntegrationOptions integration = setup.integration;
+  integration.spectrum = false;
+  const albedo::EarthSource source = albedo::earth_source(albedo::sunlit_visible_cells(earth, setup.grid, integration));
+
+  const double f_m = setup.focal_length_m;
+  const auto b = setup.focal_mask.bounds_m();
+  const double extent_m = 2 * std::max({std::abs(b[0]), std::abs(b[1]), std::abs(b[2]), std::abs(b[3])});
+  const double width_m = o.size_mm > 0 ? o.size_mm * kMmToM : 1.25 * extent_m;
+  raytrace::FocalMapSpec spec;
+  spec.cols = spec.rows = o.pixels;
+  spec.width_m = spec.height_m = width_m;
+
+  const raytrace::Scene scene(setup.mesh);
+  raytrace::PstProblem problem;
+  problem.scene = &scene;
+  problem.materials = raytrace::assign_materials(setup.rules, scene.part_names());
+  problem.receiver = setup.focal_receiver;
+  raytrace::PstOptions options = setup.pst_options;
+  options.paths_per_angle = o.rays;
+  if (o.max_order_opt && o.max_order_opt->count() > 0) options.max_order = o.max_order;
+  const double sun_theta_deg = rad_to_deg(setup.sun_theta_rad), sun_phi_deg = rad_to_deg(setup.sun_phi_rad);
+  const bool lit = !source.directions.empty() && source.total_normal_irradiance_w_m2 > 0;
+  raytrace::FocalMapResult map;
+  if (lit) {
+    Progress progress("render", 1.0);
+    options.progress = [&progress](double fr) { progress.update(fr); };
+    map = raytrace::estimate_focal_map_mixture(problem, source.directions, source.normal_irradiance_w_m2, options, spec);
+    progress.finish();
+  } else {
+    log_warn("render: no sunlit visible Earth cell in front of the entrance (H = {:g} km, φ = {:g}°): the map is zero",
+             h_km, phi_deg);
+    map.spec = spec;
+    map.focal_length_m = f_m;
+  }
+
+  const sensor::FocalRaster raster = raster_of(map);
+  sensor::FocalMapStyle style;
+  style.title = o.title.empty()
+                    ? fmt::format("Earth albedo: H = {:g} km, φ = {:g}°, Sun ({:g}°, {:g}°), {}, {:.3g} rays", h_km,
+                                  phi_deg, sun_theta_deg, sun_phi_deg, setup.grid.source(), static_cast<double>(o.rays))
+                    : o.title;
+  style.quantity = "focal irradiance (Earth albedo)";
+  style.focal_length_m = f_m;
+  style.mask = setup.focal_mask;
+  style.range_w_m2 = range;
+  fit_single_valued_range(raster, f_m, style);
+  if (o.dynamic_range_decades > 0) style.dynamic_range_decades = o.dynamic_range_decades;
+  const std::string description = fmt::format(
+      "the Earth-albedo case of {}: altitude {:g} km, mounting elevation {:g} deg, Sun at (theta_sun, Phi_sun) = "
+      "({:g}, {:g}) deg in the orbit frame, reflectance {}, E_s = {:g} W/m2, {} sunlit visible cells (step {:g} deg) "
+      "as collimated sources carrying their normal irradiance E_n,k (sum {:.6g} W/m2), traced through the baffle {} "
+      "and the ideal lens (f = {:g} mm, R = {:g} mm) with {} forward paths (seed {})",
+      o.scenario, h_km, phi_deg, sun_theta_deg, sun_phi_deg, setup.grid.source(), setup.solar_w_m2,
+      source.directions.size(), rad_to_deg(integration.step_rad), source.total_normal_irradiance_w_m2,
+      setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, o.rays, global.seed);
+  const sensor::FocalRasterCalibration k = write_focal_map(o.out, raster, style, size, description);
+  const double power_w = map.direct_power_w + map.scattered_power_w;
+  log_info("render: wrote {} (+ .tiff, .json), {}x{} px over {:.4g} mm: Earth albedo H {:g} km, φ {:g}°, {} cells; "
+           "landing power {:.4g} W (direct {:.4g} W, scattered {:.4g} W), map integral {:.4g} W",
+           o.out, spec.cols, spec.rows, width_m * kMToMm, h_km, phi_deg, source.directions.size(), power_w,
+           map.direct_power_w, map.scattered_power_w, k.integral_w);
+  if (o.json) {
+    const nlohmann::json j = {{"out", o.out},
+                              {"scenario", o.scenario},
+                              {"source", "earth"},
+                              {"altitude_km", h_km},
+                              {"elevation_deg", phi_deg},
+                              {"sun_deg", {sun_theta_deg, sun_phi_deg}},
+                              {"earth_cells", source.directions.size()},
+                              {"normal_irradiance_w_m2", source.total_normal_irradiance_w_m2},
+                              {"rays", o.rays},
+                              {"seed", global.seed},
+                              {"landing_power_w", power_w},
+                              {"direct_power_w", map.direct_power_w},
+                              {"scattered_power_w", map.scattered_power_w},
+                              {"map_mean_irradiance_w_m2", map.pst.pst.mean},
+                              {"map_mean_irradiance_err_w_m2", map.pst.pst.std_error},
+                              {"map", calibration_json(k, description)}};
     fmt::print("{}\n", j.dump());
   }
 }
 
 void run_render(const RenderOptions& o) {
-  if (!o.scenario.empty())
-    throw_input_error("--scenario {}: rendering from a scenario is not implemented yet; render a saved map "
-                      "with --map FILE.tiff", o.scenario);
   if (o.map.empty()) throw_input_error("--map: give the focal-plane map to render (FILE.tiff)");
   namespace fs = std::filesystem;
   fs::path sidecar = o.sidecar.empty() ? fs::path(o.map).replace_extension(".json") : fs::path(o.sidecar);
@@ -204,7 +338,12 @@ void run_render(const RenderOptions& o) {
 void add_render_command(CLI::App& parent, const GlobalOptions& global) {
   auto* cmd = parent.add_subcommand("render", "Draw a calibrated focal-plane map (float TIFF + JSON sidecar) as PNG");
   auto o = std::make_shared<RenderOptions>();
-  cmd->add_option("--scenario", o->scenario, "Scenario file (not implemented yet: refused with exit 2)");
+  cmd->add_option("--scenario", o->scenario,
+                  "Scenario file: ray-trace the focal-plane map (W/m^2) of the Earth source of its albedo case "
+                  "through its baffle and lens; writes OUT.png, OUT.tiff, OUT.json with the focal mask outline");
+  cmd->add_option("--altitude-km", o->altitude_km, "--scenario: altitude H [km] (default: the first of albedo.altitudes_km)");
+  cmd->add_option("--elevation-deg", o->elevation_deg,
+                  "--scenario: mounting elevation phi [deg] (default: the first of albedo.elevations_deg)");
   cmd->add_option("--map", o->map, "Focal-plane irradiance map, 32-bit float TIFF in W/m^2");
   cmd->add_option("--sidecar", o->sidecar, "Its calibration JSON (default: the map's name with .json)");
   cmd->add_option("--out", o->out, "Output image (.png)")->required();
@@ -231,21 +370,25 @@ void add_render_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--psi-deg", o->psi_deg, "--pst-map: source azimuth psi about the boresight, deg")
       ->capture_default_str();
   cmd->add_option("--material", o->materials, "--pst-map: material rules PATTERN=MODEL as `stray pst`");
-  cmd->add_option("--pixels", o->pixels, "--pst-map: map size in pixels (square)")->capture_default_str();
+  cmd->add_option("--pixels", o->pixels, "--pst-map, --scenario: map size in pixels (square)")->capture_default_str();
   cmd->add_option("--size-mm", o->size_mm,
-                  "--pst-map: map width = height on the focal plane, mm (default: the slits or the direct spot "
+                  "--pst-map, --scenario: map width = height on the focal plane, mm (default: the focal mask, or the "
+                  "direct spot of --pst-map, "
                   "with 25 % margin)");
-  cmd->add_option("--rays", o->rays, "--pst-map: paths traced")
+  cmd->add_option("--rays", o->rays, "--pst-map, --scenario: paths traced")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000'000}))
       ->capture_default_str();
-  cmd->add_option("--max-order", o->max_order, "--pst-map: maximum scatter events per path")
-      ->check(CLI::Range(0, 50))
-      ->capture_default_str();
+  o->max_order_opt = cmd->add_option("--max-order", o->max_order,
+                                     "--pst-map, --scenario: maximum scatter events per path (--scenario default: "
+                                     "pst.max_order)")
+                         ->check(CLI::Range(0, 50))
+                         ->capture_default_str();
   cmd->add_option("--aperture-radius-mm", o->aperture_radius_mm, "--pst-map: lens clear radius R, mm")
       ->capture_default_str();
   cmd->add_option("--focal-length-mm", o->focal_length_mm, "--pst-map: focal length f, mm")->capture_default_str();
   cmd->callback([o, &global] {
     if (o->pst_map) run_pst_map(*o, global);
+    else if (!o->scenario.empty()) run_scenario_map(*o, global);
     else run_render(*o);
   });
 }

@@ -34,8 +34,13 @@ cv::Size parse_plot_size(const std::string& text, const std::string& flag) {
   return {w, h};
 }
 
-nlohmann::json calibration_json(const sensor::FocalRasterCalibration& k) {
-  return {
+std::string calibration_sentence(const std::string& source) {
+  return "pixel value = irradiance on the focal plane in W/m2 for " + source +
+         "; sum(value x pixel_area_m2) = integral_w = power landing on the map in W";
+}
+
+nlohmann::json calibration_json(const sensor::FocalRasterCalibration& k, const std::string& source) {
+  nlohmann::json j = {
       {"units", k.units},
       {"orientation", k.orientation},
       {"cols", k.cols},
@@ -50,6 +55,11 @@ nlohmann::json calibration_json(const sensor::FocalRasterCalibration& k) {
       {"max_w_m2", k.max_w_m2},
       {"zero_pixels", k.zero_pixels},
   };
+  if (!source.empty()) {
+    j["source"] = source;
+    j["calibration"] = calibration_sentence(source);
+  }
+  return j;
 }
 
 sensor::FocalRaster raster_from_files(const fs::path& tiff_path, const fs::path& json_path, double* focal_length_m) {
@@ -97,12 +107,13 @@ sensor::FocalRaster raster_from_files(const fs::path& tiff_path, const fs::path&
 }
 
 sensor::FocalRasterCalibration write_focal_map(const fs::path& png_path, const sensor::FocalRaster& raster,
-                                               const sensor::FocalMapStyle& style, cv::Size size) {
+                                               const sensor::FocalMapStyle& style, cv::Size size,
+                                               const std::string& source) {
   if (png_path.extension() != ".png") throw_input_error("{}: a focal map image must be a .png file", png_path.string());
   // Render and serialise everything first.
   const cv::Mat image = sensor::focal_map_figure(raster, style).render(size);
   const sensor::FocalRasterCalibration k = sensor::calibration_of(raster, style.focal_length_m);
-  const std::string sidecar = calibration_json(k).dump(2) + "\n";
+  const std::string sidecar = calibration_json(k, source).dump(2) + "\n";
   fs::path tiff = png_path, json = png_path;
   tiff.replace_extension(".tiff");
   json.replace_extension(".json");

@@ -26,8 +26,13 @@ void write_figure_png(const std::filesystem::path& path, const sensor::Figure& f
 // "WxH" in pixels (e.g. "1000x650") for a --plot-size flag; InputError naming `flag` otherwise.
 cv::Size parse_plot_size(const std::string& text, const std::string& flag);
 
-// The sidecar: units, orientation, pixel size and extent in mm, focal length, integral in W.
-nlohmann::json calibration_json(const sensor::FocalRasterCalibration& calibration);
+// The sidecar: units, orientation, pixel size and extent in mm, focal length, integral in W, and
+// (with a `source` description, e.g. "a collimated source at theta = 2 deg, psi = 30 deg with
+// E_in = 1 W/m2 on a plane normal to it") the keys "source" and "calibration", the sentence stating
+// what a pixel value is: "pixel value = irradiance on the focal plane in W/m2 for <source>;
+// sum(value x pixel_area_m2) = integral_w = power landing on the map in W".
+nlohmann::json calibration_json(const sensor::FocalRasterCalibration& calibration, const std::string& source = "");
+std::string calibration_sentence(const std::string& source);
 // Read a sidecar back (for `stray render --map`); InputError naming the file and key.
 sensor::FocalRaster raster_from_files(const std::filesystem::path& tiff_path, const std::filesystem::path& json_path,
                                       double* focal_length_m);
@@ -36,6 +41,7 @@ sensor::FocalRaster raster_from_files(const std::filesystem::path& tiff_path, co
 sensor::FocalRasterCalibration write_focal_map(const std::filesystem::path& png_path,
                                                const sensor::FocalRaster& raster,
                                                const sensor::FocalMapStyle& style,
-                                               cv::Size size = cv::Size(900, 760));
+                                               cv::Size size = cv::Size(900, 760),
+                                               const std::string& source = "");
 
 }  // namespace stray::app

@@ -68,9 +68,9 @@ TEST(RenderCli, BadInputExitsTwoWithoutOutput) {
   r = run("render --map " + (dir / "none.tiff").string() + " --out " + out.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("none.json"), std::string::npos) << r.err;
-  r = run("render --scenario x.toml --out " + out.string());
+  r = run("render --scenario x.toml --out " + out.string());  // a missing scenario file is named
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--scenario"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("x.toml"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }
