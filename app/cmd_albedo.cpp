@@ -20,6 +20,7 @@
 #include "albedo/solar_ephemeris.h"
 #include "albedo/synthetic_grid.h"
 #include "albedo/toms_grid.h"
+#include "app/albedo_map.h"
 #include "app/command_registry.h"
 #include "app/log.h"
 #include "app/output_file.h"
@@ -104,16 +105,9 @@ void check_finite_positive(double v, const char* flag) {
 
 LoadedInputs load_inputs(const CommonOptions& o) {
   LoadedInputs in;
-  const int sources = (!o.grid.empty()) + (o.uniform_opt->count() > 0) + (o.synthetic ? 1 : 0);
-  if (sources != 1) throw_input_error("albedo: give exactly one of --grid FILE, --uniform RHO, --synthetic");
-  if (!o.grid.empty()) {
-    in.grid = looks_like_toms_file(o.grid) ? read_toms_grid(o.grid) : read_csv_grid(o.grid, parse_grid_units(o.grid_units));
-  } else if (o.synthetic) {
-    in.grid = synthetic_grid();
-  } else {
-    if (!(o.uniform >= 0.0 && o.uniform <= 1.0)) throw_input_error("--uniform: {} is outside 0..1", o.uniform);
-    in.grid = ReflectanceGrid::constant(o.uniform, fmt::format("uniform {}", o.uniform));
-  }
+  in.grid = load_reflectance_grid(o.grid, o.grid_units,
+                                  o.uniform_opt->count() > 0 ? std::optional<double>(o.uniform) : std::nullopt,
+                                  o.synthetic);
   check_finite_positive(o.step_deg, "--step-deg");
   check_finite_positive(o.fov_deg, "--fov-deg");
   check_finite_positive(o.radius_km, "--radius-km");
@@ -555,6 +549,8 @@ void add_albedo_command(CLI::App& parent, const GlobalOptions& global) {
       "               (--altitude-km H --elevation-deg PHI [--sun-deg THETA,PHI]) |\n"
       "               (--sat-km X,Y,Z --sun-dir X,Y,Z --boresight X,Y,Z)  [options]\n"
       "  stray albedo orbit ...   the same along one circular orbit (see stray albedo orbit --help)\n"
+      "  stray albedo map ...     the reflectance map of one case with the visible cap, terminator and\n"
+      "                           sub-satellite point drawn (see stray albedo map --help)\n"
       "H and PHI take ranges START:STOP:STEP. The vector form is Earth-fixed (x to 0N 0E, z north).");
   auto o = std::make_shared<AlbedoOptions>();
   add_common_options(cmd, o->common);
@@ -615,8 +611,10 @@ void add_albedo_command(CLI::App& parent, const GlobalOptions& global) {
     run_orbit(*oo, global);
   });
 
-  cmd->callback([o, orbit, &global] {
-    if (orbit->parsed()) return;  // `stray albedo orbit` did the work
+  CLI::App* map = add_albedo_map_command(*cmd, global);
+
+  cmd->callback([o, orbit, map, &global] {
+    if (orbit->parsed() || map->parsed()) return;  // `stray albedo orbit` or `map` did the work
     run_albedo(*o, global);
   });
 }

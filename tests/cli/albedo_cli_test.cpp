@@ -3,6 +3,13 @@
 // disk then sits farther off axis and subtends less), the shared TOMS and CERES files, --pst and
 // --spectrum outputs, the orbit sweep, and exit status 2 with a message naming the flag/file on bad
 // input without leaving an output file behind.
+// `stray albedo map`: the drawn geometry against closed forms. Cap half-angle = acos(R/(R+H));
+// with the default placement (sub-satellite point 0°N 0°E, orbit-frame Z towards north) the Sun at
+// (θ_sun, Φ_sun) in the orbit frame is the sub-solar point (lat Φ_sun, lon θ_sun); with the
+// sub-satellite point at (lat0, lon0) and heading 0 the frame is (X up, Y east, Z north) there, so
+// sin(lat_sun) = sin lat0 cosΦ cosθ + cos lat0 sinΦ and the longitude offset is
+// atan2(cosΦ sinθ, cos lat0 cosΦ cosθ − sin lat0 sinΦ); the entrance plane n1·(P − G) = 0 meets the
+// sphere in a circle of angular radius acos((R+H) sin φ / R) about n1.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,6 +20,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli/cli_run.h"
 
@@ -157,6 +165,57 @@ TEST(AlbedoCli, BadInputExitsTwoNamingTheCauseAndLeavesNoFile) {
   EXPECT_NE(r.err.find("--date"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d / "s.csv"));
   fs::remove_all(d);
+}
+
+TEST(AlbedoCli, MapGeometryMatchesClosedFormsAndPlotIsWritten) {
+  const double pi = 3.14159265358979323846, deg = pi / 180, R = 6378.3;
+  const fs::path dir = scratch(), png = dir / "map.png";
+  const CliRun r = run("albedo map --synthetic --altitude-km 700 --elevation-deg 30 --sun-deg 40,15 --step-deg 0.5 "
+                       "--plot " + png.string() + " --size 900x500 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["cap_half_angle_deg"].get<double>(), std::acos(R / (R + 700)) / deg, 1e-9);
+  EXPECT_NEAR(j["subsatellite_lat_deg"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["subsatellite_lon_deg"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["subsolar_lat_deg"].get<double>(), 15.0, 1e-9);
+  EXPECT_NEAR(j["subsolar_lon_deg"].get<double>(), 40.0, 1e-9);
+  EXPECT_NEAR(j["entrance_plane_radius_deg"].get<double>(), std::acos((R + 700) * std::sin(30 * deg) / R) / deg, 1e-9);
+  EXPECT_GT(j["entrance_irradiance_w_m2"].get<double>(), 0.0);
+  EXPECT_LT(j["contributing_area_km2"].get<double>(), j["visible_cap_area_km2"].get<double>());
+  const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 900);
+  EXPECT_EQ(image.rows, 500);
+
+  const double lat0 = 35, lon0 = -60, th = 40, ph = 15;
+  const CliRun moved = run("albedo map --uniform 0.3 --altitude-km 500 --elevation-deg 22.5 --sun-deg 40,15 "
+                           "--subsat-deg 35,-60 --json");
+  ASSERT_EQ(moved.code, 0) << moved.err;
+  const auto m = nlohmann::json::parse(moved.out);
+  const double sin_lat = std::sin(lat0 * deg) * std::cos(ph * deg) * std::cos(th * deg) + std::cos(lat0 * deg) * std::sin(ph * deg);
+  const double dlon = std::atan2(std::cos(ph * deg) * std::sin(th * deg),
+                                 std::cos(lat0 * deg) * std::cos(ph * deg) * std::cos(th * deg) -
+                                     std::sin(lat0 * deg) * std::sin(ph * deg));
+  EXPECT_NEAR(m["subsatellite_lat_deg"].get<double>(), lat0, 1e-9);
+  EXPECT_NEAR(m["subsatellite_lon_deg"].get<double>(), lon0, 1e-9);
+  EXPECT_NEAR(m["subsolar_lat_deg"].get<double>(), std::asin(sin_lat) / deg, 1e-9);
+  EXPECT_NEAR(m["subsolar_lon_deg"].get<double>(), lon0 + dlon / deg, 1e-9);
+  EXPECT_NEAR(m["cap_half_angle_deg"].get<double>(), std::acos(R / (R + 500)) / deg, 1e-9);
+}
+
+TEST(AlbedoCli, MapBadInputExitsTwoWithNoFile) {
+  const fs::path dir = scratch(), png = dir / "bad.png";
+  for (const std::string args : {"--uniform 0.3 --altitude-km -5 --elevation-deg 30",
+                                 "--uniform 0.3 --altitude-km 500 --elevation-deg 95",
+                                 "--uniform 0.3 --synthetic --altitude-km 500 --elevation-deg 30"}) {
+    const CliRun r = run("albedo map " + args + " --plot " + png.string());
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_FALSE(r.err.empty()) << args;
+    EXPECT_FALSE(fs::exists(png)) << args;
+  }
+  const CliRun r = run("albedo map --uniform 0.3 --altitude-km 500 --elevation-deg 30 --plot " + (dir / "x.jpg").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--plot"), std::string::npos) << r.err;
 }
 
 }  // namespace
