@@ -20,6 +20,7 @@
 #include "sensor/detection.h"
 #include "sensor/photometry.h"
 #include "sensor/plot_presets.h"
+#include "sensor/plot_slit_crossing.h"
 #include "sensor/pmt_budget.h"
 #include "sensor/slit_simulation.h"
 #include "sensor/star_catalog.h"
@@ -173,7 +174,7 @@ struct SlitOptions {
   std::optional<double> bandwidth_hz;
   double sample_rate_hz = 1000.0, stray_w_m2 = 0.0;
   bool json = false;
-  std::string plot;
+  std::string plot, composite, composite_size = "1200x760";
 };
 
 // `--plot`: the noise-free photocurrent of the crossing (SlitSimulation::mean_current_a, plus the
@@ -236,6 +237,11 @@ void run_slit(const SlitOptions& o, const GlobalOptions& global) {
     throw_input_error("--stray-w-m2: focal irradiance must be finite and >= 0 (got {})", o.stray_w_m2);
   if (!o.plot.empty() && std::filesystem::path(o.plot).extension() != ".png")
     throw_input_error("--plot {}: a plot image must be a .png file", o.plot);
+  if (!o.composite.empty() && std::filesystem::path(o.composite).extension() != ".png")
+    throw_input_error("--composite {}: the composite image must be a .png file", o.composite);
+  const cv::Size composite_size = parse_plot_size(o.composite_size, "--composite-size");
+  if (composite_size.width < 700 || composite_size.height < 450)
+    throw_input_error("--composite-size {}: must be at least 700x450", o.composite_size);
   NSlitDesign design;
   design.length_rad = in.band_width_rad;
   design.spacing_rad = in.slit_spacing_rad;
@@ -323,6 +329,26 @@ void run_slit(const SlitOptions& o, const GlobalOptions& global) {
   if (!o.plot.empty()) {
     write_figure_png(o.plot, slit_plot(o, clean, m, p_eff));
     log_info("slit: wrote {}", o.plot);
+  }
+  if (!o.composite.empty()) {
+    // The spot at the first straight slit, between it and the diagonal, on the diagonal and on the
+    // second straight slit (true centre-line crossings), with the star's power on the focal plane.
+    const double t0 = clean.first_crossing_time_s();
+    const std::vector<double> times{t0, t0 + truth.t1_s / 2, t0 + truth.t1_s, t0 + truth.t2_s};
+    const double spot_power_w = b.star_irradiance_w_m2 * kPi * in.aperture_m * in.aperture_m / 4 * in.optical_efficiency;
+    const SlitCrossingComposite comp = slit_crossing_composite(
+        clean, times, spot_power_w,
+        fmt::format("Star of m {:g} ({} spot r = {:g}°) crossing the N-slit at R = {:g}°, ω = {:.3g}°/s", o.magnitude,
+                    o.spot, o.spot_radius_deg, o.latitude_deg, rad_to_deg(omega)),
+        composite_size);
+    write_png_atomically(o.composite, comp.image);
+    j["composite"] = {{"file", o.composite}, {"spot_power_w", spot_power_w}, {"frames", json::array()}};
+    for (const auto& fr : comp.frames)
+      j["composite"]["frames"].push_back({{"time_s", fr.time_s},
+                                          {"x_mm", fr.centre_m.x * kMToMm},
+                                          {"y_mm", fr.centre_m.y * kMToMm},
+                                          {"transmitted_fraction", fr.transmitted}});
+    log_info("slit: wrote {}", o.composite);
   }
   if (o.json) {
     std::cout << j.dump(2) << "\n";
@@ -436,6 +462,10 @@ void add_starmap_command(CLI::App& parent, const GlobalOptions& global) {
   c3->add_option("--stray-w-m2", slit->stray_w_m2, "Stray focal irradiance [W/m2] adding to the constant current");
   c3->add_option("--set", slit->sets, "KEY=VALUE design input (see `starmap snr --help`)");
   c3->add_flag("--json", slit->json, "Print one JSON object");
+  c3->add_option("--composite", slit->composite,
+                 "Draw FILE.png: the N-slit with the star track and, zoomed, the spot (W/m^2) at the first slit, "
+                 "between slits, on the diagonal and on the second slit, with the transmitted fraction");
+  c3->add_option("--composite-size", slit->composite_size, "--composite image size WIDTHxHEIGHT")->capture_default_str();
   c3->add_option("--plot", slit->plot,
                  "Draw FILE.png (1000x650): the noise-free photocurrent, the threshold, the edge crossings and the true "
                  "slit crossings");

@@ -23,9 +23,9 @@ struct Fonts {
   double pad() const { return 10 * f; }
 };
 
-Fonts fonts_for(cv::Size size) {
+Fonts fonts_for(cv::Size size, std::optional<double> scale) {
   Fonts F;
-  F.f = std::clamp(std::min(size.width / 1000.0, size.height / 650.0), 0.45, 3.0);
+  F.f = scale ? *scale : std::clamp(std::min(size.width / 1000.0, size.height / 650.0), 0.45, 3.0);
   F.tick = {0.55 * F.f, 1, kInk};
   F.label = {0.65 * F.f, 1, kInk};
   F.title = {0.75 * F.f, F.f >= 0.8 ? 2 : 1, kInk};
@@ -90,6 +90,14 @@ Range resolve_range(const AxisSpec& spec, Extent e, bool tight, int target) {
   return r;
 }
 
+// "max 4.4x10^{-4}" / "min ..." (">= " / "<= " when data are clipped) at the colour bar's ends.
+std::string colour_bar_end_label(const ColourBar& cb, bool top) {
+  const ColorScale& s = cb.scale;
+  if (s.empty) return top ? "no positive pixels" : "";
+  return top ? (cb.clipped_high ? ">= " : "max ") + format_value(s.max)
+             : (cb.clipped_low ? "<= " : "min ") + format_value(s.min);
+}
+
 std::string with_exponent(const std::string& label, int e) {
   return e == 0 ? label : fmt::format("{}  (x10^{{{}}})", label, e);
 }
@@ -135,7 +143,10 @@ Layout layout_axes(const Axes& ax, const cv::Rect& cell, const Fonts& F) {
     double w = 0;
     for (const Tick& t : L.cticks.ticks)
       if (!t.label.empty()) w = std::max(w, measure_text(t.label, F.tick).width);
-    cb_w = 22 * F.f + 20 * F.f + 6 * F.f + w + 10 * F.f + label_h + pad;
+    // The range labels at the bar's ends start at its left edge and may be wider than the ticks.
+    const double ends_w = std::max(measure_text(colour_bar_end_label(*ax.colour_bar, true), F.tick).width,
+                                   measure_text(colour_bar_end_label(*ax.colour_bar, false), F.tick).width);
+    cb_w = 22 * F.f + std::max(20 * F.f + 11 * F.f + w, ends_w) + 10 * F.f + label_h + pad;
   }
 
   double left = cell.x + pad + (L.ylabel.empty() ? 0 : label_h + pad) + ytick_w + tick_gap;
@@ -410,14 +421,15 @@ void draw_colour_bar(cv::Mat& img, const ColourBar& cb, const Layout& L, const F
     if (t.label.empty()) continue;
     const TextExtent e = measure_text(t.label, F.tick);
     if (y + e.height() / 2 > last_top - 2) continue;
+    // Clear of the max/min labels written just above and below the bar (they carry the values).
+    if (y - e.height() / 2 < r.y - gap + 1 || y + e.height() / 2 > r.y + r.height + gap - 1) continue;
     draw_text(img, t.label, {r.x + r.width + 6 * F.f + gap, y}, F.tick, HAlign::left, VAlign::middle);
     label_right = std::max(label_right, r.x + r.width + 6 * F.f + gap + e.width);
     last_top = y - e.height() / 2;
   }
   // The range, computed from the data (or as given), at the ends of the bar.
-  const std::string top =
-      s.empty ? "no positive pixels" : (cb.clipped_high ? ">= " : "max ") + format_value(s.max);
-  const std::string bottom = s.empty ? "" : (cb.clipped_low ? "<= " : "min ") + format_value(s.min);
+  const std::string top = colour_bar_end_label(cb, true), bottom = colour_bar_end_label(cb, false);
+  label_right = std::max({label_right, r.x + measure_text(top, F.tick).width, r.x + measure_text(bottom, F.tick).width});
   draw_text(img, top, {double(r.x), r.y - gap}, F.tick, HAlign::left, VAlign::bottom);
   double below = r.y + r.height + gap;
   if (!bottom.empty()) {
@@ -602,7 +614,7 @@ const Axes& Figure::axes(int index) const {
 }
 
 std::vector<AxesFrame> Figure::frames(cv::Size size) const {
-  const Fonts F = fonts_for(size);
+  const Fonts F = fonts_for(size, font_scale_);
   const auto cs = cells(size, rows_, cols_, figure_title_height(title_, F));
   std::vector<AxesFrame> out;
   for (std::size_t i = 0; i < axes_.size(); ++i) {
@@ -615,7 +627,7 @@ std::vector<AxesFrame> Figure::frames(cv::Size size) const {
 cv::Mat Figure::render(cv::Size size) const {
   STRAY_CHECK(size.width >= 100 && size.height >= 80);
   cv::Mat img(size, CV_8UC3, cv::Scalar(255, 255, 255));
-  const Fonts F = fonts_for(size);
+  const Fonts F = fonts_for(size, font_scale_);
   const double top = figure_title_height(title_, F);
   if (!title_.empty()) draw_text(img, title_, {size.width / 2.0, F.pad()}, F.title, HAlign::centre, VAlign::top);
   const auto cs = cells(size, rows_, cols_, top);

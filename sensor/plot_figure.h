@@ -136,12 +136,16 @@ class Figure {
   int axes_count() const { return static_cast<int>(axes_.size()); }
   const std::string& title() const { return title_; }
   void set_title(std::string title) { title_ = std::move(title); }
+  // Text and line sizes: by default scaled with the image (1 at 1000×650, within 0.45..3); a
+  // narrow panel of a composite may fix them to match its neighbours.
+  void set_font_scale(double scale) { font_scale_ = scale; }
 
   cv::Mat render(cv::Size size = kDefaultFigureSize) const;  // CV_8UC3, white background
   std::vector<AxesFrame> frames(cv::Size size = kDefaultFigureSize) const;
 
  private:
   std::string title_;
+  std::optional<double> font_scale_;
   int rows_ = 1, cols_ = 1;
   std::vector<Axes> axes_;
 };

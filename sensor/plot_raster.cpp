@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "geometry/error.h"
+#include "geometry/units.h"
 
 namespace stray::sensor {
 
@@ -66,6 +67,45 @@ double FocalRaster::add_gaussian_spot(double x0, double y0, double sigma_m, doub
       irradiance_w_m2(r, c) += static_cast<float>(frac * to_irradiance);
       added += frac * power_w;
     }
+  }
+  return added;
+}
+
+double FocalRaster::add_disk_spot(double x0, double y0, double radius_m, double power_w) {
+  STRAY_CHECK(radius_m > 0);
+  constexpr int kSub = 16;
+  const double pw = pixel_width_m(), ph = pixel_height_m();
+  const int c0 = std::max(0, static_cast<int>(std::floor((x0 - radius_m - x_min_m) / pw)));
+  const int c1 = std::min(cols() - 1, static_cast<int>(std::floor((x0 + radius_m - x_min_m) / pw)));
+  const int r0 = std::max(0, static_cast<int>(std::floor((y_max_m - (y0 + radius_m)) / ph)));
+  const int r1 = std::min(rows() - 1, static_cast<int>(std::floor((y_max_m - (y0 - radius_m)) / ph)));
+  std::vector<std::pair<cv::Point, double>> covered;  // (col,row), covered fraction of the pixel
+  double total = 0;
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c) {
+      int n = 0;
+      for (int i = 0; i < kSub; ++i)
+        for (int j = 0; j < kSub; ++j) {
+          const double x = x_min_m + (c + (j + 0.5) / kSub) * pw, y = y_max_m - (r + (i + 0.5) / kSub) * ph;
+          n += (x - x0) * (x - x0) + (y - y0) * (y - y0) <= radius_m * radius_m;
+        }
+      if (n == 0) continue;
+      const double frac = static_cast<double>(n) / (kSub * kSub);
+      covered.emplace_back(cv::Point(c, r), frac);
+      total += frac;
+    }
+  if (covered.empty()) return 0.0;
+  // Sub-sampled areas summed to the disk's: renormalise to πr² (a disk wholly inside the raster
+  // then carries exactly its power); an edge-clipped disk keeps the sampled share.
+  const double disk_px = kPi * radius_m * radius_m / (pw * ph);
+  const bool inside = x0 - radius_m >= x_min_m && x0 + radius_m <= x_max_m && y0 - radius_m >= y_min_m &&
+                      y0 + radius_m <= y_max_m;
+  const double scale = inside ? disk_px / total : 1.0;
+  const double irradiance = power_w / (kPi * radius_m * radius_m);
+  double added = 0;
+  for (const auto& [p, frac] : covered) {
+    irradiance_w_m2(p.y, p.x) += static_cast<float>(irradiance * frac * scale);
+    added += irradiance * frac * scale * pw * ph;
   }
   return added;
 }

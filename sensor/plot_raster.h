@@ -34,6 +34,10 @@ struct FocalRaster {
   // Power that falls outside the raster is dropped (and pixels beyond 8σ, < 1e-15 of it);
   // returns the power actually added (W).
   double add_gaussian_spot(double x_m, double y_m, double sigma_m, double power_w);
+  // A uniform disk of radius r carrying power_w (irradiance P/(πr²) inside): each pixel gets the
+  // disk's area inside it, by 16 × 16 sub-samples per pixel (exact to ~1 % per edge pixel, the total
+  // renormalised to the disk's power when the disk lies inside the raster); returns the power added.
+  double add_disk_spot(double x_m, double y_m, double radius_m, double power_w);
 
   double integral_w() const;  // Σ E·A_pixel
 };

@@ -53,6 +53,7 @@ SlitSimulation::SlitSimulation(const SlitSimulationConfig& c) : config_(c) {
   const double psi_start = az.first_rad - clear_rad - c.pre_roll_s * c.spin_rate_rad_s;
   const double psi_end = az.second_rad + clear_rad + c.pre_roll_s * c.spin_rate_rad_s;
   t_first_s_ = (az.first_rad - psi_start) / c.spin_rate_rad_s;
+  psi_start_rad_ = psi_start;
   truth_ = {(az.diagonal_rad - az.first_rad) / c.spin_rate_rad_s, (az.second_rad - az.first_rad) / c.spin_rate_rad_s};
   const auto samples = static_cast<std::size_t>(std::ceil((psi_end - psi_start) / c.spin_rate_rad_s * c.sample_rate_hz));
   mean_current_a_.resize(samples);
@@ -62,6 +63,11 @@ SlitSimulation::SlitSimulation(const SlitSimulationConfig& c) : config_(c) {
     const double x = f * std::tan(psi), y = f * tan_r / std::cos(psi);
     mean_current_a_[k] = c.star_current_a * spot.fraction(x, y) + c.constant_current_a;
   });
+}
+
+Eigen::Vector2d SlitSimulation::spot_centre_m(double t_s) const {
+  const double psi = psi_start_rad_ + config_.spin_rate_rad_s * t_s, f = config_.design.focal_length_m;
+  return {f * std::tan(psi), f * std::tan(config_.latitude_rad) / std::cos(psi)};
 }
 
 double SlitSimulation::predicted_bias_rad(double p) const {

@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "sensor/spot_transmission.h"
 #include "sensor/starmapper.h"
 
@@ -70,12 +72,19 @@ class SlitSimulation {
   const SlitSimulationConfig& config() const { return config_; }
   // The spot is not narrower than the slit: pulses never reach the full star current.
   bool spot_wider_than_slit() const { return wide_spot_; }
+  // Where the spot centre is at sample time t [s] (the clock of sample_time_s), in the mask's
+  // focal-plane coordinates [m]: X = f tan ψ(t), Y = f tan R / cos ψ(t), ψ(t) = ψ_start + ω t.
+  Eigen::Vector2d spot_centre_m(double t_s) const;
+  // Sample-clock time [s] at which the spot centre crosses the first straight slit's centre line
+  // (the true crossings are then at it + truth().t1_s and + truth().t2_s).
+  double first_crossing_time_s() const { return t_first_s_; }
 
  private:
   bool wide_spot_ = false;
   SlitSimulationConfig config_;
   SlitTruth truth_;
   double t_first_s_ = 0.0;  // absolute time of the first straight-slit centre crossing
+  double psi_start_rad_ = 0.0;  // spot azimuth at t = 0
   std::vector<double> mean_current_a_;
 };
 

@@ -2,6 +2,10 @@
 // recomputed from the printed components (S/N = I / sqrt(Σ i_x²)), a scan of a catalogue the
 // test writes (two stars on the ecliptic pole axis are in the band all year), α = 1 with the
 // ideal filter, and exit status 2 with a message naming the flag/key on bad input.
+// `slit --composite`: a PNG of the stated size; its four frames sit at the true crossings of the
+// first straight slit (x = −f tan(a/2) = −2.6186 mm for f = 100 mm, a = 3°), half-way to the
+// diagonal (in the dark: 0 % transmitted), on the diagonal and on the second slit (x = +2.6186 mm),
+// the spot (r = 0.005° < w/2) wholly transmitted at the three crossings.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,6 +17,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli/cli_run.h"
 
@@ -112,6 +117,37 @@ TEST(StarmapCli, SlitAndFilter) {
   r = stray("starmap filter --star-i Q7");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("Q7"), std::string::npos);
+}
+
+TEST(StarmapCli, SlitCompositeFramesAtTheCrossings) {
+  const fs::path dir = fs::temp_directory_path() / ("stray_starmap_composite_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path png = dir / "crossing.png";
+  Result r = stray("starmap slit --latitude-deg 1 --no-noise --composite " + png.string() +
+                   " --composite-size 1000x640 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 1000);
+  EXPECT_EQ(image.rows, 640);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& frames = j["composite"]["frames"];
+  ASSERT_EQ(frames.size(), 4u);
+  const double offset_mm = 100 * std::tan(1.5 * 3.14159265358979323846 / 180);
+  EXPECT_NEAR(frames[0]["x_mm"].get<double>(), -offset_mm, 1e-6);
+  EXPECT_NEAR(frames[3]["x_mm"].get<double>(), offset_mm, 1e-6);
+  EXPECT_NEAR(frames[0]["transmitted_fraction"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(frames[1]["transmitted_fraction"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(frames[2]["transmitted_fraction"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(frames[3]["transmitted_fraction"].get<double>(), 1.0, 1e-9);
+  EXPECT_GT(j["composite"]["spot_power_w"].get<double>(), 0.0);
+
+  const fs::path bad = dir / "bad.jpg";
+  r = stray("starmap slit --latitude-deg 1 --no-noise --composite " + bad.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--composite"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // altitude and elevation, focal-plane map with the N-slit, slit-crossing composite, photomultiplier
 // waveform, equirectangular reflectance map). Expected: each is a readable PNG of the stated size.
 // The data are closed-form stand-ins, not results. Set STRAY_PLOT_DEMO_DIR=/some/dir to keep the
-// files (the README images under assets/doc/ were made this way); otherwise a temp dir is used.
+// files; the README pictures under assets/doc/ come from real commands instead (scripts/doc_pictures.sh).
 #include <gtest/gtest.h>
 
 #include <cmath>
