@@ -131,9 +131,9 @@ void run_map(const MapOptions& o, const GlobalOptions& global) {
         night(rows - 1 - i, j) = albedo::direction_of_lat_lon(lat, lon).dot(subsolar) <= 0 ? 1 : 0;
       }
     sensor::EquirectStyle st;
-    st.title = fmt::format("Reflectance {}: H = {:g} km, φ = {:g}°, Sun ({:g}°, {:g}°); E_G = {:.4g} W/m²",
-                           grid.source(), o.altitude_km, o.elevation_deg, o.sun_deg[0], o.sun_deg[1],
-                           result.entrance_irradiance_w_m2);
+    st.title = fmt::format("{}: H = {:g} km, φ = {:g}°, Sun ({:g}°, {:g}°), E_G = {:.4g} W/m²",
+                           std::filesystem::path(grid.source()).filename().string(), o.altitude_km, o.elevation_deg,
+                           o.sun_deg[0], o.sun_deg[1], result.entrance_irradiance_w_m2);
     st.value_label = "reflectance [1] (night side darkened)";
     if (grid.is_constant()) st.range = std::pair{0.0, std::max(1e-3, 2 * grid.value(0, 0))};
     sensor::Polyline cap;

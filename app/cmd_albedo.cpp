@@ -328,6 +328,12 @@ sensor::Figure albedo_plot(const AlbedoOptions& o, const std::vector<CaseOut>& c
     if (exit) {
       auto& req = ax.add_hline(o.requirement_w_m2, fmt::format("exit requirement {:g} W/m²", o.requirement_w_m2));
       req.colour = cv::Scalar(0, 0, 200);
+      // A decade of room below the lower of the requirement and the data, so the line is not the axis.
+      double lowest = o.requirement_w_m2;
+      for (const auto& s : ax.series)
+        for (double v : s.y)
+          if (v > 0) lowest = std::min(lowest, v);
+      ax.y.min = lowest / 10;
     }
   }
   return fig;
