@@ -12,6 +12,7 @@ endif()
 option(STRAY_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(STRAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STRAY_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(STRAY_MPI "Build with MPI (OpenMPI): mpirun -np N stray ... shares the path blocks between ranks" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(STRAY_SANITIZE)
@@ -28,6 +29,9 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(tomlplusplus REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+if(STRAY_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # Where the read-only reference data (TOMS, CERES) sits: ../shared/data beside the checkout.
 set(STRAY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Reference data folder")

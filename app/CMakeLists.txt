@@ -7,6 +7,11 @@ add_library(stray::app ALIAS stray_app)
 target_include_directories(stray_app PUBLIC "${CMAKE_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/generated")
 target_link_libraries(stray_app PUBLIC stray::geometry stray::raytrace stray::albedo stray::sensor
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
+# MPI lives in app/mpi_context.cpp only; STRAY_HAVE_MPI also tells the tests (mpi_cli_test).
+if(STRAY_MPI)
+  target_link_libraries(stray_app PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(stray_app PUBLIC STRAY_HAVE_MPI=1)
+endif()
 
 add_executable(stray main.cpp)
 target_link_libraries(stray PRIVATE stray_app)

@@ -1,7 +1,8 @@
 // stray run: the whole chain of a scenario (CLI.md "stray run"): baffle → PST (exit and focal) →
 // albedo cases → exit/focal irradiance and the Sun → orbit → detection → figures → report.
-// Outputs go to DIR.tmp and the folder is renamed onto DIR at the end, so an interrupted or
-// failed run leaves the previous report intact; bad scenarios fail before any folder exists.
+// Outputs go to DIR.tmp and the folder is renamed onto DIR at the end (app/output_file.h
+// replace_folder_atomically), so an interrupted or failed run leaves the previous report intact;
+// bad scenarios fail before any folder exists.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -16,12 +17,14 @@
 
 #include "app/command_registry.h"
 #include "app/log.h"
+#include "app/output_file.h"
 #include "app/run_chain.h"
 #include "app/run_figures.h"
 #include "app/run_report.h"
 #include "app/run_setup.h"
 #include "app/scenario.h"
 #include "geometry/error.h"
+#include "geometry/interrupt.h"
 #include "stray/version.h"
 
 namespace stray::app {
@@ -70,15 +73,6 @@ void git_revision(RunMeta& meta) {
     meta.git_revision += "-dirty";
 }
 
-void replace_folder(const fs::path& tmp, const fs::path& dir) {
-  const fs::path old = fs::path(dir.string() + ".old");
-  std::error_code ec;
-  fs::remove_all(old, ec);
-  if (fs::exists(dir)) fs::rename(dir, old);
-  fs::rename(tmp, dir);
-  fs::remove_all(old, ec);
-}
-
 void run_command(const RunOptions& o, const GlobalOptions& global) {
   if (o.print_defaults) {
     fmt::print("{}", scenario_reference());
@@ -108,6 +102,7 @@ void run_command(const RunOptions& o, const GlobalOptions& global) {
 
   const auto t_start = Clock::now();
   const ChainResult result = run_chain(setup, [&](int i, int n, const std::string& what) {
+    throw_if_stopped();  // between stages (the estimators also stop within a block)
     log_info("run: [{}/{}] {} (t = {:.1f} s)", i, n, what, std::chrono::duration<double>(Clock::now() - t_start).count());
   });
   const auto t_fig = Clock::now();
@@ -118,17 +113,7 @@ void run_command(const RunOptions& o, const GlobalOptions& global) {
   }
   meta.figures_seconds = std::chrono::duration<double>(Clock::now() - t_fig).count();
 
-  const fs::path tmp = fs::path(dir.string() + ".tmp");
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  try {
-    fs::create_directories(tmp);
-    write_run_outputs(tmp, setup, result, figures, meta);
-    replace_folder(tmp, dir);
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+  replace_folder_atomically(dir, [&](const fs::path& tmp) { write_run_outputs(tmp, setup, result, figures, meta); });
   log_info("run: wrote {}/report.md, report.html, summary.json and CSVs in {:.1f} s", dir.string(),
            std::chrono::duration<double>(Clock::now() - t_setup).count());
 }

@@ -1,5 +1,11 @@
 // stray: the command line. Every subcommand lives in app/cmd_<name>.cpp and registers itself.
-// Exit status (CLI.md): 0 success, 2 bad input or usage, 1 internal error.
+// Exit status (CLI.md): 0 success, 2 bad input or usage, 1 internal error; 130 / 143 when stopped
+// by SIGINT / SIGTERM (128 + signal; a second signal ends the process at once).
+// Under mpirun (app/mpi_context.h) every rank parses the same command line and runs the same
+// command; the estimators share their path blocks out (geometry/work_share.h); only rank 0 prints
+// results and writes files.
+#include <signal.h>
+
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -11,25 +17,41 @@
 
 #include "app/command_registry.h"
 #include "app/log.h"
+#include "app/mpi_context.h"
 #include "geometry/error.h"
+#include "geometry/interrupt.h"
+#include "geometry/work_share.h"
 #include "stray/version.h"
 
 namespace {
 constexpr int kExitInput = 2;
 constexpr int kExitInternal = 1;
-}  // namespace
 
-int main(int argc, char** argv) {
+extern "C" void on_stop_signal(int signal_number) { stray::request_stop(signal_number); }
+
+// First SIGINT/SIGTERM: ask the run to stop at its next block (SA_RESETHAND puts the default
+// action back, so a second signal ends the process at once).
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND | SA_RESTART;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+int run(int argc, char** argv, const stray::app::MpiContext& mpi) {
   using namespace stray::app;
   GlobalOptions global;
   CLI::App app{"stray: ray-traced stray-light and baffle analysis for satellite star sensors.\n"
                "Units: SI inside; degrees, km and mm at the boundary, named in every flag and key."};
-  app.set_version_flag("--version", std::string("stray ") + stray::kVersion);
+  app.set_version_flag("--version", std::string("stray ") + stray::kVersion + (built_with_mpi() ? " (MPI)" : ""));
   app.require_subcommand(1);
   app.fallthrough();  // global flags may follow the subcommand
-  app.add_option("--threads", global.threads, "Worker threads (default: all cores)")
+  app.add_option("--threads", global.threads, "Worker threads (default: all cores; per rank under mpirun)")
       ->check(CLI::Range(0, 4096));
-  app.add_option("--seed", global.seed, "Random seed; the same seed gives the same numbers for any --threads")
+  app.add_option("--seed", global.seed,
+                 "Random seed; the same seed gives the same numbers for any --threads and any number of MPI ranks")
       ->capture_default_str();
   app.add_flag("--quiet", global.quiet, "Only warnings and errors on stderr");
 
@@ -46,6 +68,8 @@ int main(int argc, char** argv) {
                                                          static_cast<std::size_t>(threads));
   });
 
+  // Messages of a failure are printed by rank 0 only (every rank fails alike on the same input).
+  const bool speaks = mpi.rank() == 0;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -55,14 +79,45 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "stray: usage error: %s\nRun with --help for the options.\n", e.what());
+    if (speaks) std::fprintf(stderr, "stray: usage error: %s\nRun with --help for the options.\n", e.what());
     return kExitInput;
   } catch (const stray::InputError& e) {
-    std::fprintf(stderr, "stray: error: %s\n", e.what());
+    if (speaks) std::fprintf(stderr, "stray: error: %s\n", e.what());
     return kExitInput;
+  } catch (const stray::Interrupted&) {
+    if (speaks) std::fprintf(stderr, "stray: interrupted\n");
+    return 128 + stray::stop_signal();
+  }
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  install_stop_handlers();
+  int code = kExitInternal;
+  try {
+    stray::app::MpiContext mpi(argc, argv);
+    mpi.install_work_share();
+    if (mpi.rank() != 0) {
+      // Only rank 0 prints results and progress (app/output_file.h: only rank 0 writes files).
+      if (!std::freopen("/dev/null", "w", stdout)) return kExitInternal;
+      stray::app::set_log_level(stray::app::LogLevel::warn);
+    }
+    try {
+      code = run(argc, argv, mpi);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "stray: internal error%s: %s\n",
+                   mpi.ranks() > 1 ? fmt::format(" on rank {}", mpi.rank()).c_str() : "", e.what());
+      mpi.abort(kExitInternal);
+      return kExitInternal;
+    }
+    std::fflush(stdout);
+    code = mpi.finish(code);
+    // An interrupted rank may have left a collective unfinished: end the job rather than finalize.
+    if (code > 128) mpi.abort(code);
+    return code;  // ~MpiContext: MPI_Finalize
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stray: internal error: %s\n", e.what());
     return kExitInternal;
   }
-  return 0;
 }

@@ -6,6 +6,8 @@
 #include <system_error>
 
 #include "geometry/error.h"
+#include "geometry/interrupt.h"
+#include "geometry/work_share.h"
 
 namespace stray::app {
 namespace fs = std::filesystem;
@@ -17,10 +19,22 @@ fs::path temporary_beside(const fs::path& path) {
   return dir / fmt::format(".{}.tmp{}{}", path.stem().string(), getpid(), path.extension().string());
 }
 
-void remove_quietly(const fs::path& p) {
-  std::error_code ec;
-  fs::remove(p, ec);
-}
+// Removes a temporary file or folder when it goes out of scope, unless it was committed.
+class TemporaryGuard {
+ public:
+  explicit TemporaryGuard(fs::path p) : path_(std::move(p)) {}
+  ~TemporaryGuard() {
+    if (path_.empty()) return;
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TemporaryGuard(const TemporaryGuard&) = delete;
+  TemporaryGuard& operator=(const TemporaryGuard&) = delete;
+  void release() { path_.clear(); }
+
+ private:
+  fs::path path_;
+};
 }  // namespace
 
 void commit_file_atomically(const fs::path& path,
@@ -28,17 +42,15 @@ void commit_file_atomically(const fs::path& path,
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(dir))
     throw_input_error("{}: cannot write: folder '{}' does not exist", path.string(), dir.string());
+  if (!work_share().writes_outputs()) return;
   const fs::path tmp = temporary_beside(path);
-  try {
-    writer(tmp.string());
-    if (!fs::exists(tmp)) throw_input_error("{}: the writer produced no file", path.string());
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) throw_input_error("{}: cannot write: {}", path.string(), ec.message());
-  } catch (...) {
-    remove_quietly(tmp);
-    throw;
-  }
+  TemporaryGuard guard(tmp);
+  writer(tmp.string());
+  if (!fs::exists(tmp)) throw_input_error("{}: the writer produced no file", path.string());
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw_input_error("{}: cannot write: {}", path.string(), ec.message());
+  guard.release();
 }
 
 void write_file_atomically(const fs::path& path, const std::function<void(std::ostream&)>& writer) {
@@ -49,6 +61,34 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
     out.flush();
     if (!out) throw_input_error("{}: write failed", path.string());
   });
+}
+
+void replace_folder_atomically(const fs::path& dir, const std::function<void(const fs::path&)>& writer) {
+  if (dir.empty()) throw_input_error("--out: empty folder name");
+  if (fs::exists(dir) && !fs::is_directory(dir)) throw_input_error("{}: exists and is not a folder", dir.string());
+  if (!work_share().writes_outputs()) return;
+  const fs::path tmp = fs::path(dir.string() + ".tmp");
+  const fs::path old = fs::path(dir.string() + ".old");
+  std::error_code ec;
+  fs::remove_all(tmp, ec);  // a leftover of a run killed hard
+  TemporaryGuard guard(tmp);
+  fs::create_directories(tmp, ec);
+  if (ec) throw_input_error("{}: cannot create: {}", tmp.string(), ec.message());
+  writer(tmp);
+  throw_if_stopped();  // a stop while writing: keep the previous DIR
+  fs::remove_all(old, ec);
+  if (fs::exists(dir)) {
+    fs::rename(dir, old, ec);
+    if (ec) throw_input_error("{}: cannot replace: {}", dir.string(), ec.message());
+  }
+  fs::rename(tmp, dir, ec);
+  if (ec) {
+    std::error_code ignored;
+    if (fs::exists(old)) fs::rename(old, dir, ignored);  // put the previous report back
+    throw_input_error("{}: cannot replace: {}", dir.string(), ec.message());
+  }
+  guard.release();
+  fs::remove_all(old, ec);
 }
 
 }  // namespace stray::app

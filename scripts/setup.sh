@@ -28,5 +28,5 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${STRAY_BUILD_TYPE:-Release}" "$@"
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${STRAY_BUILD_TYPE:-Release}" -DSTRAY_MPI="${STRAY_MPI:-ON}" "$@"
 cmake --build "$build" --parallel "$(nproc)"
