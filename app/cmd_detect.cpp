@@ -70,6 +70,15 @@ WorstStray worst_focal_stray(const RunSetup& setup) {
            json{{"kind", "orbit"}, {"time_s", o.time_s}, {"altitude_km", setup.orbit.orbit.altitude_m / 1e3}}};
     }
   }
+  if (w.total_w_m2 <= 0) {  // no case is worse than another
+    w.where = fmt::format("none: zero in all {} albedo case(s) and {} orbit sample(s)", chain.cases.size(), chain.orbit.size());
+    w.detail = json{{"kind", "none"}};
+    std::size_t scattered = 0;
+    for (const auto& p : chain.pst_focal.points) scattered += p.scattered.mean > 0;
+    if (scattered == 0)
+      log_warn("detect: the focal PST has no scattered part at any angle ({} paths): the detector mask sees no "
+               "baffle surface through the ideal lens (see the stray run report)", chain.pst_focal.paths_per_angle);
+  }
   return w;
 }
 
