@@ -7,6 +7,7 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include "geometry/error.h"
+#include "geometry/interrupt.h"
 #include "geometry/units.h"
 
 namespace stray::albedo {
@@ -179,6 +180,7 @@ AlbedoResult entrance_irradiance(const AlbedoScene& scene, const ReflectanceGrid
   std::vector<Partial> partial(static_cast<std::size_t>(blocks));
   tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& range) {
     for (int b = range.begin(); b != range.end(); ++b) {
+      throw_if_stopped();  // Ctrl-C (geometry/interrupt.h)
       Partial& p = partial[static_cast<std::size_t>(b)];
       if (o.spectrum) p.spec_entrance.assign(n_block_spec, 0.0), p.spec_normal.assign(n_block_spec, 0.0);
       const int r0 = b * kRowsPerBlock, r1 = std::min(f.rows, r0 + kRowsPerBlock);

@@ -33,6 +33,8 @@
 #include "app/run_setup.h"
 #include "geometry/baffle_builder.h"
 #include "geometry/error.h"
+#include "geometry/interrupt.h"
+#include "geometry/work_share.h"
 #include "geometry/mesh_io.h"
 #include "sensor/plot_presets.h"
 #include "stray/version.h"
@@ -154,6 +156,7 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
     spectra = albedo_spectra(base_setup);
   }
   for (std::size_t i = 0; i < combos; ++i) {
+    throw_if_stopped();  // Ctrl-C between variants (geometry/interrupt.h)
     Variant& v = variants[i];
     std::optional<RunSetup> setup;
     if (by_mesh) {
@@ -314,6 +317,7 @@ void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
                         {"best_values", best.values}, {"variants", jv}};
   if (by_mesh) summary["best_mesh"] = best.mesh_file;
 
+  if (!work_share().writes_outputs()) return;  // under MPI only rank 0 writes DIR (app/output_file.h)
   const fs::path tmp = fs::path(dir.string() + ".tmp");
   std::error_code ec;
   fs::remove_all(tmp, ec);
