@@ -9,7 +9,9 @@
 // interpreter as `stray run`): the sunlit visible cells as collimated sources carrying their
 // normal irradiance E_n,k (albedo/earth_source.h), traced through the scenario's baffle and ideal
 // lens (raytrace::estimate_focal_map_mixture), each pixel in W/m²; the outline is the scenario's
-// focal mask. Writes OUT.png, OUT.tiff, OUT.json as --pst-map.
+// focal mask. Writes OUT.png, OUT.tiff, OUT.json as --pst-map. `--source sun`: the same for the
+// scenario's Sun alone, a collimated source of E_s from its direction (zero when it is eclipsed or
+// behind the entrance), traced as a one-beam mixture.
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -56,6 +58,7 @@ struct RenderOptions {
   std::uint64_t rays = 100'000;
   // --scenario (Earth source)
   std::optional<double> altitude_km, elevation_deg;
+  std::string source = "earth";  // earth | sun
   CLI::Option* max_order_opt = nullptr;
 };
 
@@ -217,7 +220,19 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
                                 setup.sun_phi_rad, {}, setup.solar_w_m2);
   albedo::IntegrationOptions integration = setup.integration;
   integration.spectrum = false;
-  const albedo::EarthSource source = albedo::earth_source(albedo::sunlit_visible_cells(earth, setup.grid, integration));
+  // The source as a mixture of collimated beams with their irradiances (W/m²): the Earth's cells,
+  // or the Sun alone (one beam of E_s from its direction, none when the Earth blocks it or it is
+  // behind the entrance plane).
+  const bool sun = o.source == "sun";
+  albedo::EarthSource source;
+  const albedo::SunView sun_seen = albedo::sun_view(earth);
+  if (!sun) {
+    source = albedo::earth_source(albedo::sunlit_visible_cells(earth, setup.grid, integration));
+  } else if (sun_seen.in_front && !sun_seen.blocked_by_earth) {
+    source.directions = {{sun_seen.off_axis_rad, sun_seen.psi_rad}};
+    source.normal_irradiance_w_m2 = {setup.solar_w_m2};
+    source.total_normal_irradiance_w_m2 = setup.solar_w_m2;
+  }
 
   const double f_m = setup.focal_length_m;
   const auto b = setup.focal_mask.bounds_m();
@@ -244,8 +259,12 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
     map = raytrace::estimate_focal_map_mixture(problem, source.directions, source.normal_irradiance_w_m2, options, spec);
     progress.finish();
   } else {
-    log_warn("render: no sunlit visible Earth cell in front of the entrance (H = {:g} km, φ = {:g}°): the map is zero",
-             h_km, phi_deg);
+    if (sun)
+      log_warn("render: the Sun is {} (H = {:g} km, φ = {:g}°): the map is zero",
+               sun_seen.blocked_by_earth ? "behind the Earth" : "behind the entrance plane", h_km, phi_deg);
+    else
+      log_warn("render: no sunlit visible Earth cell in front of the entrance (H = {:g} km, φ = {:g}°): the map is zero",
+               h_km, phi_deg);
     map.spec = spec;
     map.focal_length_m = f_m;
   }
@@ -253,16 +272,28 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   const sensor::FocalRaster raster = raster_of(map);
   sensor::FocalMapStyle style;
   style.title = o.title.empty()
-                    ? fmt::format("Earth albedo: H = {:g} km, φ = {:g}°, Sun ({:g}°, {:g}°), {}, {:.3g} rays", h_km,
-                                  phi_deg, sun_theta_deg, sun_phi_deg, setup.grid.source(), static_cast<double>(o.rays))
+                    ? (sun ? fmt::format("Sun at θ = {:.4g}°, ψ = {:.4g}° (H = {:g} km, φ = {:g}°), {:.3g} rays",
+                                         rad_to_deg(sun_seen.off_axis_rad), rad_to_deg(sun_seen.psi_rad), h_km, phi_deg,
+                                         static_cast<double>(o.rays))
+                           : fmt::format("Earth albedo: H = {:g} km, φ = {:g}°, Sun ({:g}°, {:g}°), {}, {:.3g} rays",
+                                         h_km, phi_deg, sun_theta_deg, sun_phi_deg, setup.grid.source(),
+                                         static_cast<double>(o.rays)))
                     : o.title;
-  style.quantity = "focal irradiance (Earth albedo)";
+  style.quantity = sun ? "focal irradiance (Sun)" : "focal irradiance (Earth albedo)";
   style.focal_length_m = f_m;
   style.mask = setup.focal_mask;
   style.range_w_m2 = range;
   fit_single_valued_range(raster, f_m, style);
   if (o.dynamic_range_decades > 0) style.dynamic_range_decades = o.dynamic_range_decades;
-  const std::string description = fmt::format(
+  const std::string description = sun ? fmt::format(
+      "the Sun of the albedo case of {}: altitude {:g} km, mounting elevation {:g} deg, Sun at (theta_sun, Phi_sun) = "
+      "({:g}, {:g}) deg in the orbit frame, i.e. a collimated source at theta = {:.6g} deg, psi = {:.6g} deg with "
+      "E_in = E_s = {:g} W/m2 on a plane normal to it ({}), traced through the baffle {} and the ideal lens (f = {:g} mm, "
+      "R = {:g} mm) with {} forward paths (seed {})",
+      o.scenario, h_km, phi_deg, sun_theta_deg, sun_phi_deg, rad_to_deg(sun_seen.off_axis_rad),
+      rad_to_deg(sun_seen.psi_rad), setup.solar_w_m2,
+      sun_seen.blocked_by_earth ? "blocked by the Earth: zero" : (sun_seen.in_front ? "in front of the entrance" : "behind the entrance plane: zero"),
+      setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, o.rays, global.seed) : fmt::format(
       "the Earth-albedo case of {}: altitude {:g} km, mounting elevation {:g} deg, Sun at (theta_sun, Phi_sun) = "
       "({:g}, {:g}) deg in the orbit frame, reflectance {}, E_s = {:g} W/m2, {} sunlit visible cells (step {:g} deg) "
       "as collimated sources carrying their normal irradiance E_n,k (sum {:.6g} W/m2), traced through the baffle {} "
@@ -279,7 +310,10 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   if (o.json) {
     const nlohmann::json j = {{"out", o.out},
                               {"scenario", o.scenario},
-                              {"source", "earth"},
+                              {"source", o.source},
+                              {"sun_off_axis_deg", rad_to_deg(sun_seen.off_axis_rad)},
+                              {"sun_psi_deg", rad_to_deg(sun_seen.psi_rad)},
+                              {"sun_blocked_by_earth", sun_seen.blocked_by_earth},
                               {"altitude_km", h_km},
                               {"elevation_deg", phi_deg},
                               {"sun_deg", {sun_theta_deg, sun_phi_deg}},
@@ -341,6 +375,10 @@ void add_render_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--scenario", o->scenario,
                   "Scenario file: ray-trace the focal-plane map (W/m^2) of the Earth source of its albedo case "
                   "through its baffle and lens; writes OUT.png, OUT.tiff, OUT.json with the focal mask outline");
+  cmd->add_option("--source", o->source,
+                  "--scenario: earth (the albedo cells) or sun (a collimated source of E_s at the scenario's Sun)")
+      ->check(CLI::IsMember({"earth", "sun"}))
+      ->capture_default_str();
   cmd->add_option("--altitude-km", o->altitude_km, "--scenario: altitude H [km] (default: the first of albedo.altitudes_km)");
   cmd->add_option("--elevation-deg", o->elevation_deg,
                   "--scenario: mounting elevation phi [deg] (default: the first of albedo.elevations_deg)");

@@ -11,6 +11,9 @@
 //    passes E_n,k·cosθ_k·A(R, R, L tanθ_k) to the lens (A the overlap of two circles of radius R at
 //    distance L tanθ_k), all landing on the map: direct power = Σ_k that, within 3σ + 0.5 % (the
 //    tube is a 128-gon about the circle);
+//  - `--source sun`: the Sun at (0°, 20°) seen with φ = 22.5° is a collimated source from
+//    cos θ = n1·ŝ = cos 20° sin 22.5° + sin 20° cos 22.5° (θ = 47.5°) carrying E_s, so the direct
+//    power is E_s·cosθ·A(R, R, L tanθ), within 3σ + 0.5 %;
 //  - a bad --elevation-deg exits 2 naming the flag with no file left.
 #include <gtest/gtest.h>
 
@@ -128,6 +131,26 @@ TEST(RenderScenarioCli, EarthMapIsCalibratedAndMatchesTraceEarthAndDirectClosedF
   const double sigma_w = j.at("map_mean_irradiance_err_w_m2").get<double>() * area;
   EXPECT_GT(direct_exact_w, 0.0);
   EXPECT_NEAR(j.at("direct_power_w").get<double>(), direct_exact_w, 3 * sigma_w + 0.005 * direct_exact_w);
+}
+
+TEST(RenderScenarioCli, SunSourceDirectPowerIsTheCollimatedClosedForm) {
+  const fs::path dir = stray::test::scratch_dir("stray_render_scenario_cli");
+  const fs::path toml = write_scenario(dir), png = dir / "sun.png";
+  const CliRun r = stray::test::run_stray("render --scenario " + toml.string() + " --source sun --out " + png.string() +
+                                          " --pixels 90 --size-mm 450 --rays 20000 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const double deg = kPi / 180;
+  const double cos_t = std::cos(20 * deg) * std::sin(22.5 * deg) + std::sin(20 * deg) * std::cos(22.5 * deg);
+  const double t = std::acos(cos_t);
+  EXPECT_NEAR(j.at("sun_off_axis_deg").get<double>(), t / deg, 1e-9);
+  const double e_s = 1366.9 * 0.65 / 1.07;
+  const double exact_w = e_s * cos_t * circle_overlap_m2(0.028, 0.02 * std::tan(t));
+  const double area = 0.45 * 0.45;
+  const double sigma_w = j.at("map_mean_irradiance_err_w_m2").get<double>() * area;
+  EXPECT_NEAR(j.at("direct_power_w").get<double>(), exact_w, 3 * sigma_w + 0.005 * exact_w);
+  EXPECT_NEAR(j.at("map").at("integral_w").get<double>(), j.at("landing_power_w").get<double>(),
+              1e-6 * j.at("landing_power_w").get<double>());
 }
 
 TEST(RenderScenarioCli, BadElevationExitsTwoWithNoFile) {
