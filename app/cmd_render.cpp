@@ -303,9 +303,10 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
       setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, o.rays, global.seed);
   const sensor::FocalRasterCalibration k = write_focal_map(o.out, raster, style, size, description);
   const double power_w = map.direct_power_w + map.scattered_power_w;
-  log_info("render: wrote {} (+ .tiff, .json), {}x{} px over {:.4g} mm: Earth albedo H {:g} km, φ {:g}°, {} cells; "
+  log_info("render: wrote {} (+ .tiff, .json), {}x{} px over {:.4g} mm: {} H {:g} km, φ {:g}°, {} beams; "
            "landing power {:.4g} W (direct {:.4g} W, scattered {:.4g} W), map integral {:.4g} W",
-           o.out, spec.cols, spec.rows, width_m * kMToMm, h_km, phi_deg, source.directions.size(), power_w,
+           o.out, spec.cols, spec.rows, width_m * kMToMm, sun ? "Sun," : "Earth albedo", h_km, phi_deg,
+           source.directions.size(), power_w,
            map.direct_power_w, map.scattered_power_w, k.integral_w);
   if (o.json) {
     const nlohmann::json j = {{"out", o.out},
