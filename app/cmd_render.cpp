@@ -60,6 +60,8 @@ struct RenderOptions {
   std::optional<double> altitude_km, elevation_deg;
   std::string source = "earth";  // earth | sun
   CLI::Option* max_order_opt = nullptr;
+  CLI::Option* rays_opt = nullptr;
+  static constexpr std::uint64_t kScenarioRays = 1'000'000;  // --scenario default: most paths never reach the map
 };
 
 // Checks of the map flags shared by --pst-map and --scenario (before any tracing).
@@ -248,7 +250,8 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   problem.materials = raytrace::assign_materials(setup.rules, scene.part_names());
   problem.receiver = setup.focal_receiver;
   raytrace::PstOptions options = setup.pst_options;
-  options.paths_per_angle = o.rays;
+  const std::uint64_t rays = o.rays_opt && o.rays_opt->count() > 0 ? o.rays : RenderOptions::kScenarioRays;
+  options.paths_per_angle = rays;
   if (o.max_order_opt && o.max_order_opt->count() > 0) options.max_order = o.max_order;
   const double sun_theta_deg = rad_to_deg(setup.sun_theta_rad), sun_phi_deg = rad_to_deg(setup.sun_phi_rad);
   const bool lit = !source.directions.empty() && source.total_normal_irradiance_w_m2 > 0;
@@ -274,10 +277,10 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   style.title = o.title.empty()
                     ? (sun ? fmt::format("Sun at θ = {:.4g}°, ψ = {:.4g}° (H = {:g} km, φ = {:g}°), {:.3g} rays",
                                          rad_to_deg(sun_seen.off_axis_rad), rad_to_deg(sun_seen.psi_rad), h_km, phi_deg,
-                                         static_cast<double>(o.rays))
+                                         static_cast<double>(rays))
                            : fmt::format("Earth albedo: H = {:g} km, φ = {:g}°, Sun ({:g}°, {:g}°), {}, {:.3g} rays",
                                          h_km, phi_deg, sun_theta_deg, sun_phi_deg, setup.grid.source(),
-                                         static_cast<double>(o.rays)))
+                                         static_cast<double>(rays)))
                     : o.title;
   style.quantity = sun ? "focal irradiance (Sun)" : "focal irradiance (Earth albedo)";
   style.focal_length_m = f_m;
@@ -293,14 +296,14 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
       o.scenario, h_km, phi_deg, sun_theta_deg, sun_phi_deg, rad_to_deg(sun_seen.off_axis_rad),
       rad_to_deg(sun_seen.psi_rad), setup.solar_w_m2,
       sun_seen.blocked_by_earth ? "blocked by the Earth: zero" : (sun_seen.in_front ? "in front of the entrance" : "behind the entrance plane: zero"),
-      setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, o.rays, global.seed) : fmt::format(
+      setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, rays, global.seed) : fmt::format(
       "the Earth-albedo case of {}: altitude {:g} km, mounting elevation {:g} deg, Sun at (theta_sun, Phi_sun) = "
       "({:g}, {:g}) deg in the orbit frame, reflectance {}, E_s = {:g} W/m2, {} sunlit visible cells (step {:g} deg) "
       "as collimated sources carrying their normal irradiance E_n,k (sum {:.6g} W/m2), traced through the baffle {} "
       "and the ideal lens (f = {:g} mm, R = {:g} mm) with {} forward paths (seed {})",
       o.scenario, h_km, phi_deg, sun_theta_deg, sun_phi_deg, setup.grid.source(), setup.solar_w_m2,
       source.directions.size(), rad_to_deg(integration.step_rad), source.total_normal_irradiance_w_m2,
-      setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, o.rays, global.seed);
+      setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, rays, global.seed);
   const sensor::FocalRasterCalibration k = write_focal_map(o.out, raster, style, size, description);
   const double power_w = map.direct_power_w + map.scattered_power_w;
   log_info("render: wrote {} (+ .tiff, .json), {}x{} px over {:.4g} mm: {} H {:g} km, φ {:g}°, {} beams; "
@@ -320,7 +323,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
                               {"sun_deg", {sun_theta_deg, sun_phi_deg}},
                               {"earth_cells", source.directions.size()},
                               {"normal_irradiance_w_m2", source.total_normal_irradiance_w_m2},
-                              {"rays", o.rays},
+                              {"rays", rays},
                               {"seed", global.seed},
                               {"landing_power_w", power_w},
                               {"direct_power_w", map.direct_power_w},
@@ -414,7 +417,7 @@ void add_render_command(CLI::App& parent, const GlobalOptions& global) {
                   "--pst-map, --scenario: map width = height on the focal plane, mm (default: the focal mask, or the "
                   "direct spot of --pst-map, "
                   "with 25 % margin)");
-  cmd->add_option("--rays", o->rays, "--pst-map, --scenario: paths traced")
+  o->rays_opt = cmd->add_option("--rays", o->rays, "--pst-map, --scenario: paths traced (--scenario default: 1000000)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000'000}))
       ->capture_default_str();
   o->max_order_opt = cmd->add_option("--max-order", o->max_order,
