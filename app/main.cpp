@@ -10,6 +10,7 @@
 #include <exception>
 #include <memory>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -40,7 +41,16 @@ void install_stop_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-int run(int argc, char** argv, const stray::app::MpiContext& mpi) {
+// The message of a failure; printed at once on rank 0. Ranks > 0 fail alike on the same input, so
+// theirs is printed only when the failure was this rank's alone (app/mpi_context.h finish).
+struct Failure {
+  std::string message;
+  void report(bool now) const {
+    if (now && !message.empty()) std::fprintf(stderr, "%s", message.c_str());
+  }
+};
+
+int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failure) {
   using namespace stray::app;
   GlobalOptions global;
   CLI::App app{"stray: ray-traced stray-light and baffle analysis for satellite star sensors.\n"
@@ -68,8 +78,8 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi) {
                                                          static_cast<std::size_t>(threads));
   });
 
-  // Messages of a failure are printed by rank 0 only (every rank fails alike on the same input).
   const bool speaks = mpi.rank() == 0;
+  const std::string who = speaks ? "stray" : fmt::format("stray (rank {})", mpi.rank());
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -79,13 +89,16 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    if (speaks) std::fprintf(stderr, "stray: usage error: %s\nRun with --help for the options.\n", e.what());
+    failure.message = fmt::format("{}: usage error: {}\nRun with --help for the options.\n", who, e.what());
+    failure.report(speaks);
     return kExitInput;
   } catch (const stray::InputError& e) {
-    if (speaks) std::fprintf(stderr, "stray: error: %s\n", e.what());
+    failure.message = fmt::format("{}: error: {}\n", who, e.what());
+    failure.report(speaks);
     return kExitInput;
   } catch (const stray::Interrupted&) {
-    if (speaks) std::fprintf(stderr, "stray: interrupted\n");
+    failure.message = fmt::format("{}: interrupted\n", who);
+    failure.report(speaks);
     return 128 + stray::stop_signal();
   }
   return 0;
@@ -99,12 +112,14 @@ int main(int argc, char** argv) {
     stray::app::MpiContext mpi(argc, argv);
     mpi.install_work_share();
     if (mpi.rank() != 0) {
-      // Only rank 0 prints results and progress (app/output_file.h: only rank 0 writes files).
+      // Only rank 0 prints results, progress and warnings (the same on every rank);
+      // app/output_file.h: only rank 0 writes files.
       if (!std::freopen("/dev/null", "w", stdout)) return kExitInternal;
-      stray::app::set_log_level(stray::app::LogLevel::warn);
+      stray::app::set_log_level(stray::app::LogLevel::error);
     }
+    Failure failure;
     try {
-      code = run(argc, argv, mpi);
+      code = run(argc, argv, mpi, failure);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "stray: internal error%s: %s\n",
                    mpi.ranks() > 1 ? fmt::format(" on rank {}", mpi.rank()).c_str() : "", e.what());
@@ -112,7 +127,7 @@ int main(int argc, char** argv) {
       return kExitInternal;
     }
     std::fflush(stdout);
-    code = mpi.finish(code);
+    code = mpi.finish(code, [&] { failure.report(mpi.rank() != 0); });
     // An interrupted rank may have left a collective unfinished: end the job rather than finalize.
     if (code > 128) mpi.abort(code);
     return code;  // ~MpiContext: MPI_Finalize

@@ -69,7 +69,7 @@ MpiContext::~MpiContext() {
   MPI_Finalize();
 }
 
-int MpiContext::finish(int exit_code, double failure_wait_s) {
+int MpiContext::finish(int exit_code, const std::function<void()>& alone, double failure_wait_s) {
   if (!active_ || ranks_ == 1) return exit_code;
   MPI_Request request;
   MPI_Ibarrier(*static_cast<MPI_Comm*>(exit_comm_), &request);
@@ -80,6 +80,7 @@ int MpiContext::finish(int exit_code, double failure_wait_s) {
     if (finished) return exit_code;
     if (exit_code != 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > failure_wait_s) {
+      if (alone) alone();
       std::fflush(stdout);
       std::fflush(stderr);
       MPI_Abort(MPI_COMM_WORLD, exit_code);
@@ -114,7 +115,7 @@ bool built_with_mpi() { return true; }
 MpiContext::MpiContext(int&, char**&) {}
 MpiContext::~MpiContext() = default;
 void MpiContext::install_work_share() const { set_work_share(WorkShare{}); }
-int MpiContext::finish(int exit_code, double) { return exit_code; }
+int MpiContext::finish(int exit_code, const std::function<void()>&, double) { return exit_code; }
 void MpiContext::abort(int) const {}
 bool built_with_mpi() { return false; }
 

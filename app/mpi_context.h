@@ -4,6 +4,8 @@
 // started by a launcher (mpirun/srun: OMPI_COMM_WORLD_SIZE, PMIX_RANK or PMI_SIZE in the
 // environment), it is one rank of one and MPI is never touched, so a plain `stray ...` behaves as
 // without MPI. MPI_Finalize runs in the destructor.
+#include <functional>
+
 namespace stray::app {
 
 class MpiContext {
@@ -22,8 +24,9 @@ class MpiContext {
   // communicator of its own, so it cannot be confused with an estimator's collective). After a
   // failure (exit_code != 0) a rank waits at most `failure_wait_s` there: when another rank still
   // waits in a collective for this one (an error on one rank only, a signal that reached one rank),
-  // the whole job is ended with MPI_Abort(exit_code) instead of hanging. Returns exit_code.
-  int finish(int exit_code, double failure_wait_s = 2.0);
+  // the whole job is ended with MPI_Abort(exit_code) instead of hanging, after `alone` was called
+  // (to print this rank's message). Returns exit_code.
+  int finish(int exit_code, const std::function<void()>& alone = {}, double failure_wait_s = 2.0);
   // End every rank of the job at once (internal errors). Returns only without MPI.
   void abort(int exit_code) const;
 
