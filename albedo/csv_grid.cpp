@@ -18,6 +18,10 @@ GridUnits parse_grid_units(const std::string& text) {
 ReflectanceGrid read_csv_grid(const std::string& path, GridUnits units) {
   std::ifstream in(path);
   if (!in) throw_input_error("{}: cannot open the CSV grid file", path);
+  return read_csv_grid(in, path, units);
+}
+
+ReflectanceGrid read_csv_grid(std::istream& in, const std::string& path, GridUnits units) {
   const double scale = units == GridUnits::percent ? 0.01 : 1.0;
   const char* unit_name = units == GridUnits::percent ? "percent" : "fraction";
   std::vector<double> values;

@@ -6,6 +6,7 @@
 // Every row must have the same number of values; empty fields, NaN, infinities, text, negative or
 // too-large values are refused with the file, line and column. Blank lines are allowed only at
 // the end of the file.
+#include <istream>
 #include <string>
 
 #include "albedo/reflectance_grid.h"
@@ -17,5 +18,7 @@ enum class GridUnits { fraction, percent };
 GridUnits parse_grid_units(const std::string& text);  // "fraction" | "percent", else InputError
 
 ReflectanceGrid read_csv_grid(const std::string& path, GridUnits units);
+// Same, from a stream; `name` stands for the file in error messages.
+ReflectanceGrid read_csv_grid(std::istream& in, const std::string& name, GridUnits units);
 
 }  // namespace stray::albedo

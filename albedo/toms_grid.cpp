@@ -1,5 +1,6 @@
 #include "albedo/toms_grid.h"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <regex>
@@ -18,6 +19,17 @@ std::string strip_line_end(std::string line) {
 }
 
 bool blank(const std::string& s) { return s.find_first_not_of(" \t\r") == std::string::npos; }
+
+// A number matched by the header or trailer patterns ("[0-9.]+", "-?[0-9]+(\.[0-9]*)?"), parsed
+// without std::stod so that "." or 400 digits is an InputError, not std::invalid_argument or
+// std::out_of_range.
+double header_number(const std::string& path, int line_no, const std::string& text) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
+    throw_input_error("{}: line {}: '{}' is not a number", path, line_no, text);
+  return v;
+}
 
 struct Axis {
   int bins = 0;
@@ -38,10 +50,14 @@ Axis parse_axis(const std::string& path, int line_no, const std::string& line, b
                       path, line_no, longitude ? "longitude" : "latitude",
                       longitude ? "Longitudes" : "Latitudes", longitude ? "W" : "S", longitude ? "E" : "N");
   Axis a;
-  a.bins = std::stoi(m[1]);
-  a.first_centre_deg = std::stod(m[2]);
-  a.last_centre_deg = std::stod(m[3]);
-  a.step_deg = std::stod(m[4]);
+  const double bins = header_number(path, line_no, m[1]);
+  if (bins > kTomsMaxBins)
+    throw_input_error("{}: line {}: {} bins exceed the reader's limit of {} per axis", path, line_no, m[1].str(),
+                      kTomsMaxBins);
+  a.bins = static_cast<int>(bins);
+  a.first_centre_deg = header_number(path, line_no, m[2]);
+  a.last_centre_deg = header_number(path, line_no, m[3]);
+  a.step_deg = header_number(path, line_no, m[4]);
   const double span = longitude ? 360.0 : 180.0;
   const double half = span / 2.0 - a.step_deg / 2.0;
   if (a.bins <= 0 || std::abs(a.bins * a.step_deg - span) > 1e-6 ||
@@ -64,6 +80,10 @@ bool looks_like_toms_file(const std::string& path) {
 ReflectanceGrid read_toms_grid(const std::string& path, std::string* title) {
   std::ifstream in(path);
   if (!in) throw_input_error("{}: cannot open the TOMS grid file", path);
+  return read_toms_grid(in, path, title);
+}
+
+ReflectanceGrid read_toms_grid(std::istream& in, const std::string& path, std::string* title) {
   std::string line;
   int line_no = 0;
   auto next = [&](const char* what) {
@@ -81,12 +101,16 @@ ReflectanceGrid read_toms_grid(const std::string& path, std::string* title) {
 
   const auto n_lon = static_cast<std::size_t>(lon.bins);
   const auto n_lat = static_cast<std::size_t>(lat.bins);
-  std::vector<double> values(n_lat * n_lon);
-  std::vector<bool> missing(n_lat * n_lon, false);
+  // Grown row by row as the rows are read, so a header announcing a huge grid over a short file
+  // fails with "file ends early" instead of allocating the announced size.
+  std::vector<double> values;
+  std::vector<bool> missing;
   std::size_t clamped = 0;
   static const std::regex trailer_re(R"(^\s+lat\s*=\s*(-?[0-9]+(\.[0-9]*)?)$)");
   for (std::size_t r = 0; r < n_lat; ++r) {
     const double lat_centre = -90.0 + lat.step_deg * (static_cast<double>(r) + 0.5);
+    values.resize((r + 1) * n_lon, 0.0);
+    missing.resize((r + 1) * n_lon, false);
     std::size_t done = 0;
     while (done < n_lon) {
       next(fmt::format("the values of the row at lat = {:.1f}", lat_centre).c_str());
@@ -149,7 +173,7 @@ ReflectanceGrid read_toms_grid(const std::string& path, std::string* title) {
         if (!std::regex_match(rest, m, trailer_re))
           throw_input_error("{}: line {}: missing row trailer \"lat = {:.1f}\" after the last value of the row",
                             path, line_no, lat_centre);
-        if (std::abs(std::stod(m[1]) - lat_centre) > 1e-3)
+        if (std::abs(header_number(path, line_no, m[1]) - lat_centre) > 1e-3)
           throw_input_error("{}: line {}: row trailer says lat = {}, expected {:.1f} (rows run south to north)",
                             path, line_no, m[1].str(), lat_centre);
       }

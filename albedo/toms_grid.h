@@ -14,7 +14,8 @@
 // cells) are set to 0 and counted (clamped_negative_cells), anything lower is refused. Anything else (header, row
 // count, short or long line, non-digit, missing or wrong trailer) is refused with an InputError
 // naming the file, the line and the reason. The bin counts are read from the header and must
-// tile the sphere (n_lon · step = 360°, n_lat · step = 180°).
+// tile the sphere (n_lon · step = 360°, n_lat · step = 180°), at most kTomsMaxBins per axis.
+#include <istream>
 #include <ostream>
 #include <string>
 
@@ -25,9 +26,12 @@ namespace stray::albedo {
 inline constexpr int kTomsFillValue = 999;
 inline constexpr int kTomsValuesPerLine = 25;
 inline constexpr int kTomsMinNoisePercent = -5;
+inline constexpr int kTomsMaxBins = 36000;  // per axis (0.01° steps); larger headers are refused
 
 // Reads a TOMS level-3 file; `title` (optional) receives line 1 without its leading blank.
 ReflectanceGrid read_toms_grid(const std::string& path, std::string* title = nullptr);
+// Same, from a stream; `name` stands for the file in error messages.
+ReflectanceGrid read_toms_grid(std::istream& in, const std::string& name, std::string* title = nullptr);
 
 // True when line 2 of the file starts with "Longitudes" (after blanks): the TOMS layout.
 bool looks_like_toms_file(const std::string& path);

@@ -182,6 +182,19 @@ Scenario Scenario::load(const std::filesystem::path& file) {
   return s;
 }
 
+Scenario Scenario::parse(const std::string& toml_text, const std::filesystem::path& file) {
+  Scenario s = defaults();
+  s.file_ = file;
+  toml::table table;
+  try {
+    table = toml::parse(toml_text, file.string());
+  } catch (const toml::parse_error& e) {
+    throw_input_error("{}:{}: {}", file.string(), e.source().begin.line, e.description());
+  }
+  walk(table, "", file.string(), s.values_, s.origins_);
+  return s;
+}
+
 void Scenario::set(const std::string& key, const std::string& toml_value) {
   const KeySpec* spec = find_spec(key);
   if (!spec) throw_input_error("--set {}: unknown scenario key", key);
@@ -228,7 +241,7 @@ std::string Scenario::origin(const std::string& key) const {
 nlohmann::json Scenario::to_json() const {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [key, v] : values_)
-    std::visit([&](const auto& x) { j[key] = x; }, v);
+    std::visit([&j, &k = key](const auto& x) { j[k] = x; }, v);  // clang 14: no capture of a binding
   return j;
 }
 

@@ -46,6 +46,8 @@ class Scenario {
   static Scenario defaults();
   // Parse and check a file; throws InputError "FILE:LINE: key 'a.b': reason".
   static Scenario load(const std::filesystem::path& file);
+  // Parse and check TOML text as if it were the content of `file` (paths resolve against its folder).
+  static Scenario parse(const std::string& toml_text, const std::filesystem::path& file);
 
   double number(const std::string& key) const;
   long long integer(const std::string& key) const;

@@ -207,7 +207,8 @@ BaffleSpec baffle_spec(BafflePreset preset, const std::vector<std::pair<std::str
   std::set<std::string> seen;
   for (const auto& [key, value] : settings) {
     const auto& handlers = key_handlers();
-    const auto it = std::find_if(handlers.begin(), handlers.end(), [&](const KeyHandler& h) { return h.info.name == key; });
+    const std::string& wanted = key;  // clang 14 cannot capture a structured binding
+    const auto it = std::find_if(handlers.begin(), handlers.end(), [&](const KeyHandler& h) { return h.info.name == wanted; });
     if (it == handlers.end()) throw_input_error("--set {}: unknown key (see stray baffle generate --help)", key);
     if (!applies(it->info.presets, preset))
       throw_input_error("--set {}: not used by preset {} (only by: {})", key, preset_name(preset), it->info.presets);

@@ -194,6 +194,25 @@ void lint_obj(const std::string& path) {
   }
 }
 
+void check_mesh_size(const std::string& path, const Mesh& mesh, LengthUnit unit) {
+  const char* other = unit == LengthUnit::mm ? "m" : "mm";
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = -lo;
+  for (const Part& part : mesh.parts)
+    for (const Eigen::Vector3d& v : part.vertices_m) {
+      if (v.cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+        throw_input_error("{}: part '{}': coordinate ({:g}, {:g}, {:g}) m is beyond {:g} m from the origin: "
+                          "huge coordinates (wrong --units? the file was read as {}; try {})",
+                          path, part.name, v.x(), v.y(), v.z(), kMaxCoordinate_m, unit_name(unit), other);
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+  const double size_m = (hi - lo).norm();
+  if (size_m < kMinMeshSize_m)
+    throw_input_error("{}: the mesh is only {:g} mm across (below {:g} mm): too small for a baffle "
+                      "(wrong --units? the file was read as {}; try {})",
+                      path, size_m * 1e3, kMinMeshSize_m * 1e3, unit_name(unit), other);
+}
+
 }  // namespace
 
 LengthUnit parse_length_unit(const std::string& text, const std::string& what) {
@@ -236,6 +255,7 @@ Mesh import_mesh(const std::string& path, LengthUnit unit) {
   std::erase_if(st.mesh.parts, [](const Part& p) { return p.triangles.empty(); });
   if (st.mesh.vertex_count() == 0) throw_input_error("{}: the mesh has no vertices", path);
   if (st.mesh.triangle_count() == 0) throw_input_error("{}: the mesh has no triangles", path);
+  check_mesh_size(path, st.mesh, unit);
   return st.mesh;
 }
 

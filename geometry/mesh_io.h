@@ -31,9 +31,21 @@ LengthUnit parse_length_unit(const std::string& text, const std::string& what);
 double metres_per_unit(LengthUnit unit);
 const char* unit_name(LengthUnit unit);
 
+// Size limits of an imported baffle (sensor frame, after the unit conversion). A star-sensor
+// baffle spans millimetres to metres: a mesh smaller than kMinMeshSize_m across is almost surely
+// in metres read as mm, and a coordinate beyond kMaxCoordinate_m from the origin is either in mm
+// read as m (a 100 mm baffle read as metres reaches 100 m) or corrupt (Embree traces in float: at
+// 50 m its spacing is ~4 µm, still below any vane thickness; at 1e30 the geometry is meaningless).
+inline constexpr double kMinMeshSize_m = 1e-3;   // bounding-box diagonal
+inline constexpr double kMaxCoordinate_m = 50.0;
+
 // Read a mesh file. Throws InputError (file named) for a missing or empty file, an extension
 // assimp cannot read, a malformed or truncated file (assimp's message included), no triangles,
-// a NaN/Inf coordinate (vertex index and part named) or a triangle index out of range.
+// a NaN/Inf coordinate (vertex index and part named), a triangle index out of range, or a size
+// outside the limits above (the message suggests the other --units). Inverted normals and
+// non-manifold edges are accepted: the tracer treats every surface as two-sided (it orients the
+// normal against the incoming ray), and a vane welded to a wall is legitimately non-manifold;
+// `stray baffle inspect` reports open and non-manifold edge counts.
 Mesh import_mesh(const std::string& path, LengthUnit unit = LengthUnit::mm);
 
 // Extensions export_mesh accepts (with the dot, lower case).

@@ -51,6 +51,10 @@ void check_star(const std::filesystem::path& path, int line, double ra_deg, doub
 
 std::vector<Star> read_xplanet_bsc(const std::filesystem::path& path) {
   auto in = open_catalog(path);
+  return read_xplanet_bsc(in, path);
+}
+
+std::vector<Star> read_xplanet_bsc(std::istream& in, const std::filesystem::path& path) {
   std::vector<Star> stars;
   std::string text;
   int line = 0;
@@ -90,6 +94,10 @@ std::vector<Star> read_xplanet_bsc(const std::filesystem::path& path) {
 
 std::vector<Star> read_star_csv(const std::filesystem::path& path) {
   auto in = open_catalog(path);
+  return read_star_csv(in, path);
+}
+
+std::vector<Star> read_star_csv(std::istream& in, const std::filesystem::path& path) {
   auto split = [](const std::string& s) {
     std::vector<std::string> out;
     std::string cur;

@@ -7,6 +7,7 @@
 // `ra_hours` (hours); Dec as `dec_deg` or `dec` (degrees); V as `v`, `vmag`, `v_mag`, `mag` or
 // `magnitude`. Other columns are ignored. Every bad line → InputError "FILE: line N: reason".
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ inline const char* kXplanetBscPath = "/usr/share/xplanet/stars/BSC";
 
 std::vector<Star> read_xplanet_bsc(const std::filesystem::path& path);
 std::vector<Star> read_star_csv(const std::filesystem::path& path);
+// Same, from a stream; `name` stands for the file in error messages.
+std::vector<Star> read_xplanet_bsc(std::istream& in, const std::filesystem::path& name);
+std::vector<Star> read_star_csv(std::istream& in, const std::filesystem::path& name);
 // By extension: .csv → CSV, anything else → the xplanet BSC layout.
 std::vector<Star> read_star_catalog(const std::filesystem::path& path);
 
