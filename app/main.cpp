@@ -71,7 +71,7 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failu
   // fires after parsing and before the subcommand callbacks.
   std::unique_ptr<tbb::global_control> thread_limit;
   app.parse_complete_callback([&] {
-    if (global.quiet) set_log_level(LogLevel::warn);
+    if (global.quiet && log_level() < LogLevel::warn) set_log_level(LogLevel::warn);  // ranks > 0 stay at error
     const int threads = global.threads > 0 ? global.threads
                                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
