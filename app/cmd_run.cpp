@@ -25,6 +25,7 @@
 #include "app/scenario.h"
 #include "geometry/error.h"
 #include "geometry/interrupt.h"
+#include "geometry/work_share.h"
 #include "stray/version.h"
 
 namespace stray::app {
@@ -94,6 +95,7 @@ void run_command(const RunOptions& o, const GlobalOptions& global) {
   meta.version = kVersion;
   meta.seed = global.seed;
   meta.threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+  meta.mpi_ranks = work_share().ranks;
   meta.scenario_file = o.scenario.empty() ? "built-in default scenario (= assets/scenarios/starmapper.toml)" : o.scenario;
   git_revision(meta);
   meta.setup_seconds = std::chrono::duration<double>(Clock::now() - t_setup).count();

@@ -146,7 +146,7 @@ Document build_document(const RunSetup& s, const ChainResult& r, const std::vect
   times.push_back(fmt::format("setup {:.2f} s", meta.setup_seconds));
   for (const auto& st : r.timings) times.push_back(fmt::format("{} {:.2f} s", st.stage, st.seconds));
   times.push_back(fmt::format("figures {:.2f} s", meta.figures_seconds));
-  d.bullets({fmt::format("timings: {}", fmt::join(times, ", ")), fmt::format("threads: {}", meta.threads),
+  d.bullets({fmt::format("timings: {}", fmt::join(times, ", ")), fmt::format("threads: {} × {} MPI rank(s)", meta.threads, meta.mpi_ranks),
              "files: summary.json, pst_exit.csv, pst_focal.csv, albedo_cases.csv, detection.csv, orbit.csv"});
   return d;
 }
@@ -252,6 +252,7 @@ json summary_json(const RunSetup& s, const ChainResult& r, const RunMeta& meta) 
           {"git_revision_source", meta.git_revision_source},
           {"seed", meta.seed},
           {"threads", meta.threads},
+          {"mpi_ranks", meta.mpi_ranks},
           {"quick", s.quick},
           {"scenario_file", meta.scenario_file},
           {"scenario", s.scenario.to_json()},

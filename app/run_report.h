@@ -20,6 +20,7 @@ struct RunMeta {
   std::string version, git_revision, git_revision_source, scenario_file;
   std::uint64_t seed = 0;
   int threads = 0;
+  int mpi_ranks = 1;  // processes sharing the path blocks (mpirun -np N), threads each
   double setup_seconds = 0, figures_seconds = 0;
 };
 

@@ -113,6 +113,8 @@ TEST_F(Mpi, RunQuickOnTwoRanksWritesTheSameNumbers) {
   EXPECT_EQ(a["pst_exit"], b["pst_exit"]);
   EXPECT_EQ(a["pst_focal"], b["pst_focal"]);
   EXPECT_EQ(a["cases"], b["cases"]);
+  EXPECT_EQ(a["mpi_ranks"], 1);
+  EXPECT_EQ(b["mpi_ranks"], 2);
   for (const char* csv : {"pst_exit.csv", "pst_focal.csv", "albedo_cases.csv", "orbit.csv", "detection.csv"})
     EXPECT_EQ(stray::test::slurp(d1 / csv), stray::test::slurp(d2 / csv)) << csv;
   // Only rank 0 wrote: the same files, no temporaries, no second folder.
