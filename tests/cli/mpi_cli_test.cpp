@@ -41,14 +41,14 @@ std::string pst_args(const fs::path& mesh, const std::string& method, const std:
          " --angles 0:60:12 --rays 3000 --max-order 4 --method " + method + " --seed " + seed + " --json";
 }
 
+#ifdef STRAY_HAVE_MPI
+
 // The JSON of a PST curve without its run time.
 json numbers_of(const std::string& out) {
   json j = json::parse(out);
   j.erase("seconds");
   return j;
 }
-
-#ifdef STRAY_HAVE_MPI
 
 bool have_mpirun() { return std::system("command -v mpirun >/dev/null 2>&1") == 0; }
 
