@@ -23,6 +23,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 #include <oneapi/tbb/task_arena.h>
 
@@ -61,6 +63,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Under the ASan+UBSan CI build (STRAY_SANITIZED=1, scripts/ci_sanitize.sh) the two traces use
+// 10× fewer paths: the same assertions, with σ about 3× larger (still < 10 % of the values).
+std::uint64_t sanitized_paths(std::uint64_t paths) { return std::getenv("STRAY_SANITIZED") ? paths / 10 : paths; }
+
 TEST(EarthSource, DirectTraceAgreesWithPstConvolution) {
   const BaffleProblem b;
   const AlbedoScene scene = orbit_frame_scene(kEarthRadiusM, 500e3, deg_to_rad(22.5), 0.0, deg_to_rad(20.0), {});
@@ -84,7 +90,7 @@ TEST(EarthSource, DirectTraceAgreesWithPstConvolution) {
   std::vector<raytrace::SourceDirection> dirs;
   for (int i = 0; i <= steps; ++i) dirs.push_back({deg_to_rad(90.0 - kStepDeg * (steps - i)), 0.0});
   raytrace::PstOptions po;
-  po.paths_per_angle = 500'000;
+  po.paths_per_angle = sanitized_paths(500'000);
   po.seed = 7;
   auto t0 = std::chrono::steady_clock::now();
   const raytrace::PstCurve pst = raytrace::compute_pst(b.problem, dirs, raytrace::PstMethod::forward, po);
@@ -96,7 +102,7 @@ TEST(EarthSource, DirectTraceAgreesWithPstConvolution) {
 
   // (b) the direct mixture trace.
   raytrace::PstOptions mo = po;
-  mo.paths_per_angle = 10'000'000;
+  mo.paths_per_angle = sanitized_paths(10'000'000);
   mo.seed = 11;
   t0 = std::chrono::steady_clock::now();
   const EarthTraceResult direct = trace_earth(scene, grid, io, b.problem, mo);

@@ -36,6 +36,9 @@ struct BadInput {
   std::string output;                // path under {dir} that must not exist afterwards ("" = stdout must be empty)
 };
 
+// Printed by GoogleTest (and in ctest's test names) as the row's name, not its bytes.
+void PrintTo(const BadInput& row, std::ostream* os) { *os << row.name; }
+
 std::string tube_obj(double scale = 1.0, bool flip = false) {
   std::ostringstream f;
   stray::test::write_obj_tube(f, 20.0 / std::cos(3.14159265358979323846 / 16) * scale, 100.0 * scale, 16);
