@@ -114,6 +114,9 @@ PstJob job_from_flags(const PstOptionsCli& o) {
     geometry::NSlitShape shape;
     shape.length_rad = deg_to_rad(kSlitLengthDeg);
     shape.spacing_rad = deg_to_rad(kSlitSpacingDeg);
+    if (o.slit_width_deg != 0.0 && !(o.slit_width_deg > 0.0 && o.slit_width_deg < kSlitSpacingDeg))
+      throw_input_error("--slit-width-deg {}: the N-slit width must be positive and below the slit spacing {} deg",
+                        o.slit_width_deg, kSlitSpacingDeg);
     shape.width_rad = o.slit_width_deg > 0
                           ? deg_to_rad(o.slit_width_deg)
                           : geometry::nslit_width_from_solid_angle(kSlitSolidAngleDeg2 * kDegToRad * kDegToRad,

@@ -62,6 +62,7 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failu
       ->check(CLI::Range(0, 4096));
   app.add_option("--seed", global.seed,
                  "Random seed; the same seed gives the same numbers for any --threads and any number of MPI ranks")
+      ->check(CLI::NonNegativeNumber)  // CLI11 would wrap "-1" to 2^64 - 1
       ->capture_default_str();
   app.add_flag("--quiet", global.quiet, "Only warnings and errors on stderr");
 

@@ -190,14 +190,10 @@ std::vector<BadInput> table() {
       {"FlagUnknown", "", "", kTubePst + "--angles 0 --frobnicate --out {dir}/pst.csv", {"--frobnicate"}, "pst.csv"},
       {"FlagThreadsNegative", "", "", "--threads -3 " + kTubePst + "--angles 0 --out {dir}/pst.csv", {"--threads", "-3"},
        "pst.csv"},
-      // Not in the table because the tool accepts it (app/main.cpp, reported): `--seed -1` is
-      // parsed into the unsigned seed and wraps to 18446744073709551615 instead of exiting 2.
-      // {"FlagSeedNegative", "", "", "--seed -1 " + kTubePst + "--angles 0 --out {dir}/pst.csv", {"--seed"}, "pst.csv"},
-      // The slit refusal names the geometry ("N-slit width") but not the flag --slit-width-deg:
-      // app/cmd_pst.cpp passes the value to geometry::FocalMask without naming the flag (reported).
+      {"FlagSeedNegative", "", "", "--seed -1 " + kTubePst + "--angles 0 --out {dir}/pst.csv", {"--seed", "-1"}, "pst.csv"},
       {"FlagSlitWiderThanSpacing", "", "",
        kTubePst + "--angles 0 --receiver focal --mask nslit --slit-width-deg 50 --out {dir}/pst.csv",
-       {"N-slit width", "50"}, "pst.csv"},
+       {"--slit-width-deg", "50", "below the slit spacing"}, "pst.csv"},
       {"FlagUniformNan", "", "", "albedo --uniform nan --altitude-km 500 --elevation-deg 20 --spectrum {dir}/spectrum.csv",
        {"--uniform", "nan"}, "spectrum.csv"},
       {"FlagElevationBeyond90", "", "", kAlbedo + "--altitude-km 500 --elevation-deg 95", {"--elevation-deg", "95"},
