@@ -62,7 +62,12 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failu
       ->check(CLI::Range(0, 4096));
   app.add_option("--seed", global.seed,
                  "Random seed; the same seed gives the same numbers for any --threads and any number of MPI ranks")
-      ->check(CLI::NonNegativeNumber)  // CLI11 would wrap "-1" to 2^64 - 1
+      ->check(CLI::Validator(  // CLI11 would wrap "-1" to 2^64 - 1
+          [](const std::string& text) {
+            return text.find_first_not_of("0123456789") == std::string::npos ? std::string{}
+                                                                             : "must be an integer >= 0, got " + text;
+          },
+          "UINT"))
       ->capture_default_str();
   app.add_flag("--quiet", global.quiet, "Only warnings and errors on stderr");
 
