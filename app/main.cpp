@@ -67,7 +67,7 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failu
             return text.find_first_not_of("0123456789") == std::string::npos ? std::string{}
                                                                              : "must be an integer >= 0, got " + text;
           },
-          "UINT"))
+          ""))
       ->capture_default_str();
   app.add_flag("--quiet", global.quiet, "Only warnings and errors on stderr");
 
