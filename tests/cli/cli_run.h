@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -27,13 +29,15 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-// `stray ARGS` (ARGS as shell words), run in folder `cwd` when given.
-inline CliRun run_stray(const std::string& args, const std::filesystem::path& cwd = {}) {
+// `LAUNCHER ARGS` (shell words; LAUNCHER may set environment variables, e.g. "X=1 mpirun -np 2
+// 'stray' "), run in folder `cwd` when given: exit status, stdout and stderr captured.
+inline CliRun run_command(const std::string& launcher, const std::string& args,
+                          const std::filesystem::path& cwd = {}) {
   static std::atomic<int> counter{0};
   const std::filesystem::path err_file =
       std::filesystem::temp_directory_path() /
       ("stray_cli_stderr_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + ".txt");
-  std::string cmd = std::string("'") + STRAY_EXE + "' " + args + " 2>'" + err_file.string() + "'";
+  std::string cmd = launcher + args + " 2>'" + err_file.string() + "'";
   if (!cwd.empty()) cmd = "cd '" + cwd.string() + "' && " + cmd;
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -45,6 +49,36 @@ inline CliRun run_stray(const std::string& args, const std::filesystem::path& cw
   r.err = slurp(err_file);
   std::filesystem::remove(err_file);
   return r;
+}
+
+// `stray ARGS` (ARGS as shell words), run in folder `cwd` when given.
+inline CliRun run_stray(const std::string& args, const std::filesystem::path& cwd = {}) {
+  return run_command(std::string("'") + STRAY_EXE + "' ", args, cwd);
+}
+
+// A CSV file as rows of column name → cell text (plain CSV: no quoted commas; a trailing comma
+// is an empty last cell).
+inline std::vector<std::map<std::string, std::string>> read_csv_rows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    if (!s.empty() && s.back() == ',') out.push_back("");
+    return out;
+  };
+  std::string line;
+  std::vector<std::string> header;
+  if (std::getline(in, line)) header = split(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 // An empty folder for the running test: TMP/PREFIX_<test name>_<pid>.

@@ -57,20 +57,7 @@ CliRun run_ranks(int ranks, const std::string& args, const fs::path& cwd = {}) {
   const std::string launcher = "OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1 "
                                "mpirun --allow-run-as-root --oversubscribe -np " +
                                std::to_string(ranks) + " '" + STRAY_EXE + "' ";
-  const std::string cmd = launcher + args;
-  const fs::path err_file = fs::temp_directory_path() / ("stray_mpi_stderr_" + std::to_string(getpid()) + ".txt");
-  std::string full = cmd + " 2>'" + err_file.string() + "'";
-  if (!cwd.empty()) full = "cd '" + cwd.string() + "' && " + full;
-  CliRun r;
-  FILE* p = popen(full.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = stray::test::slurp(err_file);
-  fs::remove(err_file);
-  return r;
+  return stray::test::run_command(launcher, args, cwd);
 }
 
 class Mpi : public ::testing::Test {

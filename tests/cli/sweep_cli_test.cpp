@@ -41,28 +41,7 @@ fs::path write_tube(const fs::path& dir, const std::string& name, double radius_
   return path;
 }
 
-// CSV rows as column → text (no quoted commas in these files).
-std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) out.push_back(cell);
-    return out;
-  };
-  std::getline(in, line);
-  const auto header = split(line);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) { return stray::test::read_csv_rows(p); }
 
 TEST(SweepCli, MeshesRankedByPstTheLongNarrowTubeFirst) {
   const fs::path dir = stray::test::scratch_dir("stray_sweep_cli");
