@@ -68,7 +68,7 @@ Verdict detect(const RunSetup& s, double focal_irradiance_w_m2) {
     v.snr = d.snr;
     v.margin = d.margin;
     v.limiting_magnitude = d.limiting_magnitude;
-    v.detected = d.detected && !d.hv_cut;  // a cut high voltage detects nothing
+    v.detected = d.detected;  // false when the high voltage is cut (sensor/detection.h)
     v.hv_cut = d.hv_cut;
   } else {
     const sensor::ArrayBudget b = sensor::array_budget(s.array, focal_irradiance_w_m2);

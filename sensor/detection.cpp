@@ -28,7 +28,6 @@ PmtDetection detect_pmt(const StarmapperInputs& in, const DetectionSettings& s, 
   d.snr = d.budget.snr;
   d.threshold = s.snr_threshold;
   d.margin = d.snr / d.threshold;
-  d.detected = d.snr >= d.threshold;
   const double other = d.budget.background_a + d.budget.dark_a + d.budget.stray_a;
   const double i_lim = threshold_signal_current_a(in, s.snr_threshold, other);
   // Star current scales as 10^(−0.4 m): m_lim = m_r − 2.5 log10(I_lim / I(m_r)).
@@ -36,6 +35,7 @@ PmtDetection detect_pmt(const StarmapperInputs& in, const DetectionSettings& s, 
   d.margin_mag = d.limiting_magnitude - in.star_magnitude;
   d.false_pulse_rate_hz = rice_false_pulse_rate_hz(in.bandwidth_hz, s.snr_threshold);
   d.hv_cut = d.budget.stray_a > s.hv_cut_cathode_current_a;
+  d.detected = d.snr >= d.threshold && !d.hv_cut;  // a cut high voltage detects nothing
   return d;
 }
 

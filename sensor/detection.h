@@ -25,8 +25,8 @@ struct PmtDetection {
   double limiting_magnitude = 0;  // magnitude whose S/N equals the threshold
   double margin_mag = 0;          // limiting magnitude − star magnitude
   double false_pulse_rate_hz = 0;
-  bool detected = false;
-  bool hv_cut = false;
+  bool detected = false;  // S/N ≥ threshold and the high voltage not cut
+  bool hv_cut = false;    // stray cathode current above DetectionSettings::hv_cut_cathode_current_a
 };
 
 // Signal current whose S/N equals k with the other currents `other_a` (background+dark+stray):

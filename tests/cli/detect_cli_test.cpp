@@ -50,6 +50,7 @@ TEST(DetectCli, PmtVerdict) {
   const Outcome c = detect("--stray-w-m2 100 --json");
   ASSERT_EQ(c.code, 0);
   EXPECT_TRUE(nlohmann::json::parse(c.out)["hv_cut"].get<bool>());
+  EXPECT_FALSE(nlohmann::json::parse(c.out)["detected"].get<bool>());  // a cut high voltage detects nothing
 }
 
 TEST(DetectCli, ArrayVerdict) {

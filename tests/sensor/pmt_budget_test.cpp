@@ -75,6 +75,13 @@ TEST(Detection, LimitingMagnitudeHasThresholdSnr) {
   EXPECT_LT(worse.limiting_magnitude, d.limiting_magnitude);
   EXPECT_FALSE(d.hv_cut);
   EXPECT_TRUE(detect_pmt(hand_inputs(), s, 1e3).hv_cut);
+  // A cut high voltage detects nothing, whatever the S/N would have been: the same mild stray
+  // light with a cut level below its cathode current.
+  const PmtDetection cut = detect_pmt(hand_inputs(), DetectionSettings{4.0, 1e-30}, 1e-6);
+  EXPECT_TRUE(cut.hv_cut);
+  EXPECT_EQ(cut.snr, d.snr);
+  EXPECT_TRUE(d.detected);
+  EXPECT_FALSE(cut.detected);
   // P_stray = E × slit area.
   EXPECT_NEAR(d.stray_power_w, 1e-6 * slit_area_m2(hand_inputs()), 1e-30);
 }
