@@ -47,10 +47,13 @@ set(STRAY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Refer
 configure_file(cmake/version.h.in "${CMAKE_BINARY_DIR}/generated/stray/version.h" @ONLY)
 
 include(cmake/StrayLibrary.cmake)
+add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(raytrace)
 add_subdirectory(albedo)
 add_subdirectory(sensor)
+add_subdirectory(plot)
+add_subdirectory(study)
 add_subdirectory(app)
 
 if(STRAY_BUILD_TESTS)

@@ -5,8 +5,8 @@
 
 #include <Eigen/Geometry>
 
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace stray::albedo {
 namespace {

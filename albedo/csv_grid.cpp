@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "geometry/error.h"
+#include "core/error.h"
 
 namespace stray::albedo {
 

@@ -10,7 +10,7 @@
 //     E_rx = Σ_k E_n,k · PST_rx(s_k),
 // which raytrace::estimate_forward_mixture estimates by sampling cells in proportion to E_n,k.
 // It is the same quantity the binned spectrum convolved with a PST curve approximates
-// (albedo/pst_curve.h convolve()), without binning or interpolation.
+// (albedo/pst_table.h convolve()), without binning or interpolation.
 #include <cstdint>
 #include <vector>
 

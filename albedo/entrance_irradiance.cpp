@@ -6,9 +6,9 @@
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 
-#include "geometry/error.h"
-#include "geometry/interrupt.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/units.h"
 
 namespace stray::albedo {
 namespace {
@@ -180,7 +180,7 @@ AlbedoResult entrance_irradiance(const AlbedoScene& scene, const ReflectanceGrid
   std::vector<Partial> partial(static_cast<std::size_t>(blocks));
   tbb::parallel_for(tbb::blocked_range<int>(0, blocks, 1), [&](const tbb::blocked_range<int>& range) {
     for (int b = range.begin(); b != range.end(); ++b) {
-      throw_if_stopped();  // Ctrl-C (geometry/interrupt.h)
+      throw_if_stopped();  // Ctrl-C (core/interrupt.h)
       Partial& p = partial[static_cast<std::size_t>(b)];
       if (o.spectrum) p.spec_entrance.assign(n_block_spec, 0.0), p.spec_normal.assign(n_block_spec, 0.0);
       const int r0 = b * kRowsPerBlock, r1 = std::min(f.rows, r0 + kRowsPerBlock);

@@ -6,9 +6,9 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include "albedo/solar_ephemeris.h"
-#include "geometry/error.h"
-#include "geometry/interrupt.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/units.h"
 
 namespace stray::albedo {
 
@@ -60,7 +60,7 @@ std::vector<OrbitSample> sweep_orbit(const ReflectanceGrid& grid, const OrbitSwe
   const double period = orbit_period_s(s.earth_radius_m + s.orbit.altitude_m);
   std::vector<OrbitSample> out(static_cast<std::size_t>(s.samples));
   tbb::parallel_for(0, s.samples, [&](int k) {
-    throw_if_stopped();  // Ctrl-C (geometry/interrupt.h)
+    throw_if_stopped();  // Ctrl-C (core/interrupt.h)
     OrbitSample& o = out[static_cast<std::size_t>(k)];
     o.time_s = period * k / s.samples;
     Eigen::Vector3d pos_eci, vel_eci;

@@ -23,7 +23,7 @@
 #include <Eigen/Core>
 
 #include "albedo/entrance_irradiance.h"
-#include "albedo/pst_curve.h"
+#include "albedo/pst_table.h"
 #include "albedo/reflectance_grid.h"
 
 namespace stray::albedo {
@@ -57,8 +57,8 @@ struct OrbitSweepSettings {
   double gmst0_rad = 0.0;                    // used without a date
   int samples = 120;                         // time samples over one period
   IntegrationOptions integration;
-  const PstCurve* exit_pst = nullptr;
-  const PstCurve* focal_pst = nullptr;
+  const PstTable* exit_pst = nullptr;
+  const PstTable* focal_pst = nullptr;
 };
 
 struct OrbitSample {

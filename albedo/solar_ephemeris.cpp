@@ -3,8 +3,8 @@
 #include <cmath>
 #include <regex>
 
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace stray::albedo {
 namespace {

@@ -13,11 +13,11 @@
 #include "albedo/entrance_irradiance.h"
 #include "albedo/synthetic_grid.h"
 #include "albedo/toms_grid.h"
-#include "app/log.h"
-#include "app/plot_output.h"
-#include "geometry/error.h"
-#include "geometry/units.h"
-#include "sensor/plot_maps.h"
+#include "core/log.h"
+#include "plot/picture_files.h"
+#include "core/error.h"
+#include "core/units.h"
+#include "plot/maps.h"
 
 namespace stray::app {
 namespace {
@@ -97,7 +97,7 @@ AlbedoScene map_scene(const MapOptions& o) {
 void run_map(const MapOptions& o, const GlobalOptions& global) {
   if (!o.plot.empty() && std::filesystem::path(o.plot).extension() != ".png")
     throw_input_error("--plot {}: a plot image must be a .png file", o.plot);
-  const cv::Size size = parse_plot_size(o.size, "--size");
+  const cv::Size size = plot::parse_plot_size(o.size, "--size");
   const albedo::ReflectanceGrid grid = load_reflectance_grid(o.grid, o.grid_units, o.uniform, o.synthetic);
   const AlbedoScene scene = map_scene(o);
   albedo::IntegrationOptions integration;
@@ -121,7 +121,7 @@ void run_map(const MapOptions& o, const GlobalOptions& global) {
   if (!o.plot.empty()) {
     // The reflectance resampled on a regular grid (rows south → north), night side darkened.
     const int cols = o.columns, rows = o.columns / 2;
-    sensor::EquirectMap m;
+    plot::EquirectMap m;
     m.values = cv::Mat1f(rows, cols);
     cv::Mat1b night(rows, cols);  // north-up, as drawn
     for (int i = 0; i < rows; ++i)
@@ -130,42 +130,42 @@ void run_map(const MapOptions& o, const GlobalOptions& global) {
         m.values(i, j) = static_cast<float>(grid.at(lat, lon));
         night(rows - 1 - i, j) = albedo::direction_of_lat_lon(lat, lon).dot(subsolar) <= 0 ? 1 : 0;
       }
-    sensor::EquirectStyle st;
+    plot::EquirectStyle st;
     st.title = fmt::format("{}: H = {:g} km, φ = {:g}°, Sun ({:g}°, {:g}°), E_G = {:.4g} W/m²",
                            std::filesystem::path(grid.source()).filename().string(), o.altitude_km, o.elevation_deg,
                            o.sun_deg[0], o.sun_deg[1], result.entrance_irradiance_w_m2);
     st.value_label = "reflectance [1] (night side darkened)";
     if (grid.is_constant()) st.range = std::pair{0.0, std::max(1e-3, 2 * grid.value(0, 0))};
-    sensor::Polyline cap;
+    plot::Polyline cap;
     cap.label = fmt::format("visible cap ({:.2f}° about the sub-satellite point)", rad_to_deg(cap_rad));
     cap.points = circle_on_sphere(subsat, cap_rad);
     cap.colour = cv::Scalar(255, 255, 255);
     cap.line_width_px = 2;
-    sensor::Polyline term;
+    plot::Polyline term;
     term.label = "terminator (sunlit side bright)";
     term.points = circle_on_sphere(subsolar, kPi / 2);
     term.colour = cv::Scalar(0, 200, 255);
-    term.line = sensor::LineStyle::dashed;
+    term.line = plot::LineStyle::dashed;
     term.line_width_px = 2;
     st.overlays_deg = {cap, term};
     if (plane_meets_earth) {
-      sensor::Polyline plane;
+      plot::Polyline plane;
       plane.label = "entrance plane on the ground (front side: towards the boresight)";
       plane.points = circle_on_sphere(plane_centre, plane_rad);
       plane.colour = cv::Scalar(255, 120, 255);
-      plane.line = sensor::LineStyle::dotted;
+      plane.line = plot::LineStyle::dotted;
       plane.line_width_px = 2;
       st.overlays_deg.push_back(plane);
     }
-    st.points_deg = {sensor::PointMark{"sub-satellite point", {ss.lon, ss.lat}, cv::Scalar(0, 0, 255)},
-                     sensor::PointMark{"sub-solar point", {sol.lon, sol.lat}, cv::Scalar(0, 220, 255),
-                                       sensor::Marker::circle}};
-    sensor::Figure fig = sensor::equirect_map_figure(m, st);
+    st.points_deg = {plot::PointMark{"sub-satellite point", {ss.lon, ss.lat}, cv::Scalar(0, 0, 255)},
+                     plot::PointMark{"sub-solar point", {sol.lon, sol.lat}, cv::Scalar(0, 220, 255),
+                                       plot::Marker::circle}};
+    plot::Figure fig = plot::equirect_map_figure(m, st);
     cv::Mat& bgr = fig.axes().image->bgr;
     for (int i = 0; i < rows; ++i)
       for (int j = 0; j < cols; ++j)
         if (night(i, j)) bgr.at<cv::Vec3b>(i, j) *= 0.4;
-    write_figure_png(o.plot, fig, size);
+    plot::write_figure_png(o.plot, fig, size);
     log_info("albedo map: wrote {}", o.plot);
   }
 

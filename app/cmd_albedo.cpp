@@ -15,20 +15,20 @@
 #include "albedo/csv_grid.h"
 #include "albedo/entrance_irradiance.h"
 #include "albedo/orbit.h"
-#include "albedo/pst_curve.h"
+#include "albedo/pst_table.h"
 #include "albedo/reflectance_grid.h"
 #include "albedo/solar_ephemeris.h"
 #include "albedo/synthetic_grid.h"
 #include "albedo/toms_grid.h"
 #include "app/albedo_map.h"
 #include "app/command_registry.h"
-#include "app/log.h"
-#include "app/output_file.h"
-#include "app/plot_output.h"
-#include "app/range_parse.h"
-#include "geometry/error.h"
-#include "geometry/units.h"
-#include "sensor/plot_figure.h"
+#include "core/log.h"
+#include "core/output_file.h"
+#include "plot/picture_files.h"
+#include "study/range_parse.h"
+#include "core/error.h"
+#include "core/units.h"
+#include "plot/figure.h"
 
 namespace stray::app {
 namespace {
@@ -95,7 +95,7 @@ void write_grid_if_asked(const CommonOptions& o, const ReflectanceGrid& grid) {
 
 struct LoadedInputs {
   ReflectanceGrid grid;
-  std::optional<PstCurve> exit_pst, focal_pst;
+  std::optional<PstTable> exit_pst, focal_pst;
   IntegrationOptions integration;
 };
 
@@ -117,8 +117,8 @@ LoadedInputs load_inputs(const CommonOptions& o) {
   if (o.fov_deg > 180.0) throw_input_error("--fov-deg: {} exceeds 180°", o.fov_deg);
   if (!o.pst_focal.empty() && o.pst_receiver == "focal" && !o.pst.empty())
     throw_input_error("--pst-focal: --pst is already the focal curve (--pst-receiver focal)");
-  if (!o.pst.empty()) (o.pst_receiver == "exit" ? in.exit_pst : in.focal_pst) = PstCurve::read_csv(o.pst);
-  if (!o.pst_focal.empty()) in.focal_pst = PstCurve::read_csv(o.pst_focal);
+  if (!o.pst.empty()) (o.pst_receiver == "exit" ? in.exit_pst : in.focal_pst) = PstTable::read_csv(o.pst);
+  if (!o.pst_focal.empty()) in.focal_pst = PstTable::read_csv(o.pst_focal);
   in.integration.step_rad = deg_to_rad(o.step_deg);
   in.integration.fov_half_rad = deg_to_rad(o.fov_deg);
   in.integration.theta_bin_rad = deg_to_rad(o.bin_deg);
@@ -245,14 +245,14 @@ void write_spectrum(const std::string& path, const std::vector<CaseOut>& cases, 
 // `--plot`: one case → its off-axis spectrum E_G(θ), E_n(θ) (summed over ψ); several → the entrance
 // (and exit/focal with --pst) irradiance against elevation, one curve per altitude (against altitude
 // when only one elevation is given), with the requirement line on the exit panel.
-sensor::Figure albedo_plot(const AlbedoOptions& o, const std::vector<CaseOut>& cases, const LoadedInputs& in,
+plot::Figure albedo_plot(const AlbedoOptions& o, const std::vector<CaseOut>& cases, const LoadedInputs& in,
                            const std::vector<double>& altitudes_km, const std::vector<double>& elevations_deg) {
-  using sensor::AxisScale;
+  using plot::AxisScale;
   if (cases.size() == 1) {
     const CaseOut& c = cases.front();
     const auto& sp = c.result.spectrum;
     const double elevation = rad_to_deg(std::asin(std::clamp(c.scene.boresight.dot(c.scene.satellite_m.normalized()), -1.0, 1.0)));
-    sensor::Figure fig(fmt::format("Albedo spectrum: {}, H = {:g} km, φ = {:.4g}°", in.grid.source(),
+    plot::Figure fig(fmt::format("Albedo spectrum: {}, H = {:g} km, φ = {:.4g}°", in.grid.source(),
                                    c.scene.altitude_m() / 1e3, elevation));
     auto& ax = fig.axes();
     ax.x = {fmt::format("off-axis angle θ [°] (bins of {:g}°)", o.common.bin_deg)};
@@ -271,12 +271,12 @@ sensor::Figure albedo_plot(const AlbedoOptions& o, const std::vector<CaseOut>& c
     ax.x.min = 0;
     ax.x.max = std::clamp(10 * std::ceil(last_deg / 10), 10.0, 180.0);
     ax.add_series("E_G (on the entrance plane)", theta, eg);
-    ax.add_series("E_n (normal to the source)", theta, en).line = sensor::LineStyle::dashed;
+    ax.add_series("E_n (normal to the source)", theta, en).line = plot::LineStyle::dashed;
     return fig;
   }
   const bool vs_elevation = elevations_deg.size() > 1;
   const bool exit = in.exit_pst.has_value(), focal = in.focal_pst.has_value();
-  sensor::Figure fig(fmt::format("Earth-albedo irradiance vs {}, {}",
+  plot::Figure fig(fmt::format("Earth-albedo irradiance vs {}, {}",
                                  vs_elevation ? "mounting elevation" : "altitude", in.grid.source()),
                      1, (exit || focal) ? 2 : 1);
   auto& entrance_ax = fig.axes(0);
@@ -300,23 +300,23 @@ sensor::Figure albedo_plot(const AlbedoOptions& o, const std::vector<CaseOut>& c
       if (c.focal) e_focal.push_back(c.focal->irradiance_w_m2), e_focal_err.push_back(c.focal->error_w_m2);
     }
     const std::string label = vs_elevation ? fmt::format("H = {:g} km", groups[g]) : fmt::format("φ = {:g}°", groups[g]);
-    const cv::Scalar colour = sensor::palette_colour(static_cast<int>(g));
+    const cv::Scalar colour = plot::palette_colour(static_cast<int>(g));
     auto& s_in = entrance_ax.add_series(label, x, e_in);
-    s_in.marker = sensor::Marker::circle;
+    s_in.marker = plot::Marker::circle;
     s_in.colour = colour;
     if (exit || focal) {
       auto& ax = fig.axes(1);
       if (exit) {
         auto& s = ax.add_series(label + (focal ? " exit" : ""), x, e_exit);
         s.err_low = e_exit_err;
-        s.marker = sensor::Marker::circle;
+        s.marker = plot::Marker::circle;
         s.colour = colour;
       }
       if (focal) {
         auto& s = ax.add_series(label + (exit ? " focal" : ""), x, e_focal);
         s.err_low = e_focal_err;
-        s.marker = sensor::Marker::square;
-        s.line = sensor::LineStyle::dashed;
+        s.marker = plot::Marker::square;
+        s.line = plot::LineStyle::dashed;
         s.colour = colour;
       }
     }
@@ -371,8 +371,8 @@ void run_albedo(const AlbedoOptions& o, const GlobalOptions& global) {
       place.subsolar_lon_rad = deg_to_rad(o.subsolar_deg[1]);
     }
     place.heading_rad = deg_to_rad(o.heading_deg);
-    altitudes_km = parse_range(o.altitude_km, "--altitude-km", 10000);
-    elevations_deg = parse_range(o.elevation_deg, "--elevation-deg", 10000);
+    altitudes_km = study::parse_range(o.altitude_km, "--altitude-km", 10000);
+    elevations_deg = study::parse_range(o.elevation_deg, "--elevation-deg", 10000);
     for (double h : altitudes_km) {
       if (!(h > 0)) throw_input_error("--altitude-km: altitude {} must be positive", h);
       for (double phi : elevations_deg) {
@@ -396,7 +396,7 @@ void run_albedo(const AlbedoOptions& o, const GlobalOptions& global) {
     cases.push_back(std::move(c));
   }
   if (!o.spectrum.empty()) write_spectrum(o.spectrum, cases, in);
-  if (!o.plot.empty()) write_figure_png(o.plot, albedo_plot(o, cases, in, altitudes_km, elevations_deg));
+  if (!o.plot.empty()) plot::write_figure_png(o.plot, albedo_plot(o, cases, in, altitudes_km, elevations_deg));
   write_grid_if_asked(o.common, in.grid);
   if (in.grid.missing_cells() > 0)
     log_info("{}: {} missing cells filled ({})", in.grid.source(), in.grid.missing_cells(), kFillRule);

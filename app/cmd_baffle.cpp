@@ -9,13 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
-#include "app/log.h"
-#include "app/output_file.h"
+#include "core/log.h"
+#include "core/output_file.h"
 #include "geometry/baffle_builder.h"
-#include "geometry/error.h"
+#include "core/error.h"
 #include "geometry/mesh_checks.h"
 #include "geometry/mesh_io.h"
-#include "geometry/units.h"
+#include "core/units.h"
 
 namespace stray::app {
 namespace {

@@ -18,9 +18,9 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "app/command_registry.h"
-#include "app/log.h"
+#include "core/log.h"
 #include "geometry/baffle_builder.h"
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/adjoint_estimator.h"
 #include "raytrace/material_map.h"
 #include "raytrace/pst_problem.h"

@@ -2,7 +2,7 @@
 // (MODEL.md §4 "Detection against stray light"), for the photomultiplier starmapper or an
 // imaging star tracker. With --scenario the detector (type, keys, threshold) is the scenario's and
 // the irradiance is the scenario's worst focal-plane stray irradiance: the chain of `stray run`
-// (app/run_chain.h: PST curves → Earth albedo + Sun at the focal plane over every albedo case →
+// (study/chain.h: PST curves → Earth albedo + Sun at the focal plane over every albedo case →
 // the orbit sweep) and the maximum of albedo + Sun focal irradiance over the cases and the orbit
 // samples (the same numbers `stray run` gives its verdicts for; the lowest margin is there).
 #include <cmath>
@@ -17,11 +17,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
-#include "app/log.h"
-#include "app/run_chain.h"
-#include "app/run_setup.h"
-#include "app/scenario.h"
-#include "geometry/error.h"
+#include "core/log.h"
+#include "study/chain.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
+#include "core/error.h"
 #include "sensor/detection.h"
 #include "sensor/imaging_array.h"
 #include "sensor/pmt_budget.h"
@@ -50,8 +50,8 @@ struct WorstStray {
   json detail;
 };
 
-WorstStray worst_focal_stray(const RunSetup& setup) {
-  const ChainResult chain = run_chain(setup, [](int i, int n, const std::string& name) {
+WorstStray worst_focal_stray(const study::RunSetup& setup) {
+  const study::ChainResult chain = study::run_chain(setup, [](int i, int n, const std::string& name) {
     log_info("detect: scenario stage {}/{}: {}", i, n, name);
   });
   WorstStray w;
@@ -90,13 +90,13 @@ void run_detect(const DetectOptions& o, const std::function<bool(const char*)>& 
   if (o.quick && !o.scenario) throw_input_error("--quick: only applies with --scenario");
   // The detector: the scenario's (type, keys, threshold, HV cut), or the flags' defaults; an
   // explicit flag wins.
-  std::optional<RunSetup> setup;
+  std::optional<study::RunSetup> setup;
   std::string detector = o.detector;
   double threshold = o.threshold, hv_cut_current_a = o.hv_cut_current_a;
   StarmapperInputs pmt;
   ArrayInputs arr;
   if (o.scenario) {
-    setup = setup_run(Scenario::load(*o.scenario), o.quick, global.seed);
+    setup = study::setup_run(study::Scenario::load(*o.scenario), o.quick, global.seed);
     if (!given("--detector")) detector = setup->detector;
     if (!given("--threshold")) threshold = setup->detection.snr_threshold;
     if (!given("--hv-cut-current-a")) hv_cut_current_a = setup->detection.hv_cut_cathode_current_a;

@@ -12,20 +12,21 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
-#include "app/log.h"
-#include "app/output_file.h"
-#include "app/plot_output.h"
-#include "app/range_parse.h"
-#include "app/run_setup.h"
-#include "app/scenario.h"
-#include "geometry/error.h"
+#include "core/log.h"
+#include "core/output_file.h"
+#include "plot/picture_files.h"
+#include "study/pst_trace.h"
+#include "study/range_parse.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
+#include "core/error.h"
 #include "geometry/focal_mask.h"
 #include "geometry/mesh_io.h"
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/material_map.h"
 #include "raytrace/pst_problem.h"
 #include "raytrace/scene.h"
-#include "sensor/plot_presets.h"
+#include "plot/presets.h"
 
 namespace stray::app {
 namespace {
@@ -96,7 +97,7 @@ PstJob job_from_flags(const PstOptionsCli& o) {
   job.mesh_label = o.baffle;
   job.method = parse_method(o.method);
   if (o.angles.empty()) throw_input_error("stray pst: --angles A:B:STEP is required with --baffle");
-  job.angles_deg = parse_range(o.angles, "--angles", 100'000);
+  job.angles_deg = study::parse_range(o.angles, "--angles", 100'000);
   job.azimuths_deg = {o.azimuth_deg};
   job.rays = o.rays;
   job.max_order = o.max_order;
@@ -135,14 +136,14 @@ PstJob job_from_flags(const PstOptionsCli& o) {
 // interpreter); a flag given explicitly on the command line (`given(flag)`) wins.
 PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const char*)>& given,
                          std::uint64_t seed) {
-  Scenario scenario = Scenario::load(o.scenario);
+  study::Scenario scenario = study::Scenario::load(o.scenario);
   if (given("--units")) scenario.set("baffle.units", fmt::format("\"{}\"", o.units));
-  const RunSetup setup = setup_run(scenario, false, seed);
+  const study::RunSetup setup = study::setup_run(scenario, false, seed);
   PstJob job;
   job.mesh = setup.mesh;
   job.mesh_label = setup.baffle_source;
   job.method = given("--method") ? parse_method(o.method) : setup.method;
-  job.angles_deg = given("--angles") ? parse_range(o.angles, "--angles", 100'000) : setup.angles_deg;
+  job.angles_deg = given("--angles") ? study::parse_range(o.angles, "--angles", 100'000) : setup.angles_deg;
   job.azimuths_deg = given("--azimuth-deg") ? std::vector<double>{o.azimuth_deg} : setup.azimuths_deg;
   job.rays = given("--rays") ? o.rays : setup.pst_options.paths_per_angle;
   job.max_order = given("--max-order") ? o.max_order : setup.pst_options.max_order;
@@ -163,9 +164,9 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
       throw_input_error("--slit-width-deg {}: must be smaller than the scenario's slit spacing {} deg", o.slit_width_deg,
                         scenario.number("focal_plane.slit_spacing_deg"));
   }
-  const geometry::FocalMask rectangle = scenario_field_rectangle(scenario, f_m);
+  const geometry::FocalMask rectangle = study::scenario_field_rectangle(scenario, f_m);
   const geometry::FocalMask mask =
-      mask_name == "nslit" ? geometry::FocalMask::nslit(scenario_slit_shape(scenario, width_rad), f_m) : rectangle;
+      mask_name == "nslit" ? geometry::FocalMask::nslit(study::scenario_slit_shape(scenario, width_rad), f_m) : rectangle;
   job.receiver = make_receiver(o.receiver, mask_name, given("--mask"), mask, job.aperture_radius_mm, job.focal_length_mm);
   job.field = o.receiver == "focal" ? mask : rectangle;
   job.field_focal_length_m = f_m;
@@ -239,14 +240,14 @@ double field_edge_deg(const PstJob& job, double azimuth_deg) {
 }
 
 // The curve at the first azimuth (the only one unless a scenario lists several).
-sensor::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o, const PstJob& job) {
+plot::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o, const PstJob& job) {
   const double psi_deg = job.azimuths_deg.front();
-  sensor::PstPlot plot;
+  plot::PstPlot plot;
   plot.title = fmt::format("PST of {} ({}, {}, {} paths/angle, psi = {} deg)",
                            std::filesystem::path(job.mesh_label).filename().string(), job.receiver.name(), curve.method,
                            curve.paths_per_angle, psi_deg);
-  auto add = [&](std::string label, sensor::LineStyle line, sensor::Marker marker, auto value, auto error) {
-    sensor::PstCurve c;
+  auto add = [&](std::string label, plot::LineStyle line, plot::Marker marker, auto value, auto error) {
+    plot::PstPlotCurve c;
     c.label = std::move(label);
     c.line = line;
     c.marker = marker;
@@ -261,15 +262,15 @@ sensor::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o,
   using P = raytrace::PstPoint;
   using Err = double (*)(const P&);
   auto order = [](const P& p, std::size_t k) { return k < p.by_order.size() ? p.by_order[k] : 0.0; };
-  add("total (1σ)", sensor::LineStyle::solid, sensor::Marker::circle, [](const P& p) { return p.pst.mean; },
+  add("total (1σ)", plot::LineStyle::solid, plot::Marker::circle, [](const P& p) { return p.pst.mean; },
       Err([](const P& p) { return p.pst.std_error; }));
-  add("direct", sensor::LineStyle::dashed, sensor::Marker::none, [](const P& p) { return p.direct.mean; },
+  add("direct", plot::LineStyle::dashed, plot::Marker::none, [](const P& p) { return p.direct.mean; },
       Err([](const P& p) { return p.direct.std_error; }));
-  add("scattered", sensor::LineStyle::dashed, sensor::Marker::square, [](const P& p) { return p.scattered.mean; },
+  add("scattered", plot::LineStyle::dashed, plot::Marker::square, [](const P& p) { return p.scattered.mean; },
       Err([](const P& p) { return p.scattered.std_error; }));
-  add("order 1", sensor::LineStyle::dotted, sensor::Marker::none, [&](const P& p) { return order(p, 1); }, Err(nullptr));
-  add("order 2", sensor::LineStyle::dotted, sensor::Marker::none, [&](const P& p) { return order(p, 2); }, Err(nullptr));
-  add("order 3+", sensor::LineStyle::dotted, sensor::Marker::none,
+  add("order 1", plot::LineStyle::dotted, plot::Marker::none, [&](const P& p) { return order(p, 1); }, Err(nullptr));
+  add("order 2", plot::LineStyle::dotted, plot::Marker::none, [&](const P& p) { return order(p, 2); }, Err(nullptr));
+  add("order 3+", plot::LineStyle::dotted, plot::Marker::none,
       [&](const P& p) {
         double sum = 0.0;
         for (std::size_t k = 3; k < p.by_order.size(); ++k) sum += p.by_order[k];
@@ -278,7 +279,7 @@ sensor::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o,
       Err(nullptr));
   plot.field_edge_deg = o.field_edge_deg ? *o.field_edge_deg : field_edge_deg(job, psi_deg);
   plot.exclusion_deg = o.exclusion_deg;
-  return sensor::pst_figure(plot);
+  return plot::pst_figure(plot);
 }
 
 void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& given, const GlobalOptions& global) {
@@ -302,10 +303,7 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
   for (double a : job.angles_deg)
     if (a < 0 || a > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", a);
   const raytrace::Scene scene(job.mesh);
-  raytrace::PstProblem problem;
-  problem.scene = &scene;
-  problem.materials = raytrace::assign_materials(job.rules, scene.part_names());
-  problem.receiver = job.receiver;
+  const raytrace::PstProblem problem = study::pst_problem(scene, job.rules, job.receiver);
   if (job.receiver.aperture_radius_m() > 0 && (scene.upper_m().z() <= 0 || scene.lower_m().z() < -1e-6))
     log_warn("{}: mesh spans z = {:.4g} … {:.4g} mm; the sensor frame expects the baffle over 0 ≤ z ≤ L",
              job.mesh_label, scene.lower_m().z() * kMToMm, scene.upper_m().z() * kMToMm);
@@ -315,28 +313,21 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
       if (problem.materials[i].is_specular())
         log_warn("--method adjoint: part '{}' is a mirror; light whose first interaction is a mirror is not "
                  "sampled by the adjoint method (use --method forward)", scene.part_name(static_cast<int>(i)));
-  std::vector<raytrace::SourceDirection> directions;
-  for (double a : job.angles_deg)
-    for (double psi : job.azimuths_deg) directions.push_back({deg_to_rad(a), deg_to_rad(psi)});
+  const std::vector<raytrace::SourceDirection> directions = study::source_directions(job.angles_deg, job.azimuths_deg);
   raytrace::PstOptions options;
   options.paths_per_angle = job.rays;
   options.max_order = job.max_order;
   options.seed = global.seed;
-  Progress progress("pst", 1.0);
-  options.progress = [&progress](double f) { progress.update(f); };
 
   log_info("pst: {} angle(s) × {} paths, receiver {}, method {}, {} part(s), {} triangles{}", directions.size(), job.rays,
            job.receiver.name(), raytrace::method_name(job.method), scene.part_count(), job.mesh.triangle_count(),
            o.scenario.empty() ? "" : fmt::format(" (scenario {}: {})", o.scenario, job.mesh_label));
   const auto start = std::chrono::steady_clock::now();
-  raytrace::PstCurve curve = raytrace::compute_pst(problem, directions, job.method, options);
-  const std::size_t n_psi = job.azimuths_deg.size();
-  for (std::size_t i = 0; i < curve.points.size(); ++i) {  // report the angles exactly as given
-    curve.points[i].theta_deg = job.angles_deg[i / n_psi];
-    curve.points[i].psi_deg = job.azimuths_deg[i % n_psi];
-  }
+  raytrace::PstCurve curve = study::with_progress("pst", options, [&](const raytrace::PstOptions& run_options) {
+    return raytrace::compute_pst(problem, directions, job.method, run_options);
+  });
+  study::label_points(curve, job.angles_deg, job.azimuths_deg);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  progress.finish();
   log_info("pst: {:.3g} s ({:.3g} paths/s)", seconds, static_cast<double>(job.rays * directions.size()) / seconds);
 
   const nlohmann::json j = json_of(curve, job, scene, problem.materials, o.scenario, global.seed, seconds);
@@ -345,7 +336,7 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
     log_info("pst: wrote {}", o.out);
   }
   if (!o.plot.empty()) {
-    write_figure_png(o.plot, pst_plot(curve, o, job));
+    plot::write_figure_png(o.plot, pst_plot(curve, o, job));
     log_info("pst: wrote {}", o.plot);
   }
   if (o.json) {

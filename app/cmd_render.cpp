@@ -26,19 +26,20 @@
 #include "albedo/earth_source.h"
 #include "albedo/entrance_irradiance.h"
 #include "app/command_registry.h"
-#include "app/log.h"
-#include "app/plot_output.h"
-#include "app/run_setup.h"
-#include "app/scenario.h"
-#include "geometry/error.h"
+#include "core/log.h"
+#include "plot/picture_files.h"
+#include "study/pst_trace.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
+#include "core/error.h"
 #include "geometry/focal_mask.h"
 #include "geometry/mesh_io.h"
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/focal_map.h"
 #include "raytrace/material_map.h"
 #include "raytrace/scene.h"
-#include "sensor/plot_io.h"
-#include "sensor/plot_maps.h"
+#include "plot/image_io.h"
+#include "plot/maps.h"
 
 namespace stray::app {
 namespace {
@@ -97,15 +98,15 @@ std::pair<double, double> parse_pair(const std::string& text, const std::string&
 
 // A log colour scale needs two distinct positive values; a map whose light all sits in pixels of
 // one value (e.g. the direct spot of a bare tube in one pixel) gets three decades below it.
-void fit_single_valued_range(const sensor::FocalRaster& raster, double f_m, sensor::FocalMapStyle& style) {
-  const sensor::FocalRasterCalibration pre = sensor::calibration_of(raster, f_m);
+void fit_single_valued_range(const plot::FocalRaster& raster, double f_m, plot::FocalMapStyle& style) {
+  const plot::FocalRasterCalibration pre = plot::calibration_of(raster, f_m);
   if (!style.range_w_m2 && pre.max_w_m2 > 0 && !(pre.max_w_m2 > pre.min_positive_w_m2))
     style.range_w_m2 = std::pair{pre.max_w_m2 * 1e-3, pre.max_w_m2};
 }
 
-sensor::FocalRaster raster_of(const raytrace::FocalMapResult& map) {
+plot::FocalRaster raster_of(const raytrace::FocalMapResult& map) {
   const raytrace::FocalMapSpec& spec = map.spec;
-  sensor::FocalRaster raster = sensor::FocalRaster::zeros(spec.cols, spec.rows, spec.width_m, spec.height_m);
+  plot::FocalRaster raster = plot::FocalRaster::zeros(spec.cols, spec.rows, spec.width_m, spec.height_m);
   if (map.irradiance_w_m2.empty()) return raster;
   for (int row = 0; row < spec.rows; ++row)
     for (int col = 0; col < spec.cols; ++col) raster.irradiance_w_m2(row, col) = static_cast<float>(map.at(row, col));
@@ -131,7 +132,7 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
     throw_input_error("--focal-length-mm {}: must be positive and finite", o.focal_length_mm);
   std::optional<std::pair<double, double>> range;
   if (!o.range.empty()) range = parse_pair(o.range, "--range-w-m2");
-  const cv::Size size = parse_plot_size(o.size, "--size");
+  const cv::Size size = plot::parse_plot_size(o.size, "--size");
   std::vector<raytrace::MaterialRule> rules;
   for (const auto& m : o.materials) rules.push_back(raytrace::parse_material_rule(m, "--material"));
   const double f_m = o.focal_length_mm * kMmToM;
@@ -145,25 +146,22 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
 
   const geometry::Mesh mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
   const raytrace::Scene scene(mesh);
-  raytrace::PstProblem problem;
-  problem.scene = &scene;
-  problem.materials = raytrace::assign_materials(rules, scene.part_names());
-  problem.receiver = raytrace::Receiver::focal_plane(o.aperture_radius_mm * kMmToM, f_m, mask);
+  const raytrace::PstProblem problem =
+      study::pst_problem(scene, rules, raytrace::Receiver::focal_plane(o.aperture_radius_mm * kMmToM, f_m, mask));
   raytrace::PstOptions options;
   options.paths_per_angle = o.rays;
   options.max_order = o.max_order;
   options.seed = global.seed;
-  Progress progress("render", 1.0);
-  options.progress = [&progress](double f) { progress.update(f); };
   raytrace::FocalMapSpec spec;
   spec.cols = spec.rows = o.pixels;
   spec.width_m = spec.height_m = width_m;
   const raytrace::SourceDirection dir{deg_to_rad(theta), deg_to_rad(o.psi_deg)};
-  const raytrace::FocalMapResult map = raytrace::estimate_focal_map(problem, dir, options, spec);
-  progress.finish();
+  const raytrace::FocalMapResult map = study::with_progress("render", options, [&](const raytrace::PstOptions& run) {
+    return raytrace::estimate_focal_map(problem, dir, run, spec);
+  });
 
-  const sensor::FocalRaster raster = raster_of(map);
-  sensor::FocalMapStyle style;
+  const plot::FocalRaster raster = raster_of(map);
+  plot::FocalMapStyle style;
   style.title = o.title.empty() ? fmt::format("{}: θ = {:g}°, ψ = {:g}°, {} rays", fs::path(o.baffle).filename().string(),
                                               theta, o.psi_deg, o.rays)
                                 : o.title;
@@ -177,7 +175,7 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
       fmt::format("a collimated source at theta = {:g} deg, psi = {:g} deg with E_in = 1 W/m2 on a plane normal to it "
                   "(so each pixel is a local PST), traced through {} with {} forward paths (seed {})",
                   theta, o.psi_deg, fs::path(o.baffle).filename().string(), o.rays, global.seed);
-  const sensor::FocalRasterCalibration k = write_focal_map(o.out, raster, style, size, description);
+  const plot::FocalRasterCalibration k = plot::write_focal_map(o.out, raster, style, size, description);
   const double power_w = map.direct_power_w + map.scattered_power_w;
   log_info("render: wrote {} (+ .tiff, .json), {}x{} px over {:.4g} mm, E_in = 1 W/m²: landing power {:.4g} W "
            "(direct {:.4g} W, scattered {:.4g} W), map integral {:.4g} W",
@@ -194,7 +192,7 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
                               {"scattered_power_w", map.scattered_power_w},
                               {"map_pst", map.pst.pst.mean},
                               {"map_pst_err", map.pst.pst.std_error},
-                              {"map", calibration_json(k, description)}};
+                              {"map", plot::calibration_json(k, description)}};
     fmt::print("{}\n", j.dump());
   }
 }
@@ -208,13 +206,13 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   check_map_flags(o);
   std::optional<std::pair<double, double>> range;
   if (!o.range.empty()) range = parse_pair(o.range, "--range-w-m2");
-  const cv::Size size = parse_plot_size(o.size, "--size");
+  const cv::Size size = plot::parse_plot_size(o.size, "--size");
   if (o.altitude_km && !(std::isfinite(*o.altitude_km) && *o.altitude_km > 0))
     throw_input_error("--altitude-km {}: must be a positive altitude", *o.altitude_km);
   if (o.elevation_deg && !(std::isfinite(*o.elevation_deg) && std::abs(*o.elevation_deg) <= 90))
     throw_input_error("--elevation-deg {}: must be within -90..90", *o.elevation_deg);
 
-  const RunSetup setup = setup_run(Scenario::load(o.scenario), false, global.seed);
+  const study::RunSetup setup = study::setup_run(study::Scenario::load(o.scenario), false, global.seed);
   const double h_km = o.altitude_km.value_or(setup.altitudes_km.front());
   const double phi_deg = o.elevation_deg.value_or(setup.elevations_deg.front());
   const albedo::AlbedoScene earth =
@@ -245,10 +243,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   spec.width_m = spec.height_m = width_m;
 
   const raytrace::Scene scene(setup.mesh);
-  raytrace::PstProblem problem;
-  problem.scene = &scene;
-  problem.materials = raytrace::assign_materials(setup.rules, scene.part_names());
-  problem.receiver = setup.focal_receiver;
+  const raytrace::PstProblem problem = study::pst_problem(scene, setup.rules, setup.focal_receiver);
   raytrace::PstOptions options = setup.pst_options;
   const std::uint64_t rays = o.rays_opt && o.rays_opt->count() > 0 ? o.rays : RenderOptions::kScenarioRays;
   options.paths_per_angle = rays;
@@ -257,10 +252,9 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   const bool lit = !source.directions.empty() && source.total_normal_irradiance_w_m2 > 0;
   raytrace::FocalMapResult map;
   if (lit) {
-    Progress progress("render", 1.0);
-    options.progress = [&progress](double fr) { progress.update(fr); };
-    map = raytrace::estimate_focal_map_mixture(problem, source.directions, source.normal_irradiance_w_m2, options, spec);
-    progress.finish();
+    map = study::with_progress("render", options, [&](const raytrace::PstOptions& run) {
+      return raytrace::estimate_focal_map_mixture(problem, source.directions, source.normal_irradiance_w_m2, run, spec);
+    });
   } else {
     if (sun)
       log_warn("render: the Sun is {} (H = {:g} km, φ = {:g}°): the map is zero",
@@ -272,8 +266,8 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
     map.focal_length_m = f_m;
   }
 
-  const sensor::FocalRaster raster = raster_of(map);
-  sensor::FocalMapStyle style;
+  const plot::FocalRaster raster = raster_of(map);
+  plot::FocalMapStyle style;
   style.title = o.title.empty()
                     ? (sun ? fmt::format("Sun at θ = {:.4g}°, ψ = {:.4g}° (H = {:g} km, φ = {:g}°), {:.3g} rays",
                                          rad_to_deg(sun_seen.off_axis_rad), rad_to_deg(sun_seen.psi_rad), h_km, phi_deg,
@@ -304,7 +298,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
       o.scenario, h_km, phi_deg, sun_theta_deg, sun_phi_deg, setup.grid.source(), setup.solar_w_m2,
       source.directions.size(), rad_to_deg(integration.step_rad), source.total_normal_irradiance_w_m2,
       setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, rays, global.seed);
-  const sensor::FocalRasterCalibration k = write_focal_map(o.out, raster, style, size, description);
+  const plot::FocalRasterCalibration k = plot::write_focal_map(o.out, raster, style, size, description);
   const double power_w = map.direct_power_w + map.scattered_power_w;
   log_info("render: wrote {} (+ .tiff, .json), {}x{} px over {:.4g} mm: {} H {:g} km, φ {:g}°, {} beams; "
            "landing power {:.4g} W (direct {:.4g} W, scattered {:.4g} W), map integral {:.4g} W",
@@ -330,7 +324,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
                               {"scattered_power_w", map.scattered_power_w},
                               {"map_mean_irradiance_w_m2", map.pst.pst.mean},
                               {"map_mean_irradiance_err_w_m2", map.pst.pst.std_error},
-                              {"map", calibration_json(k, description)}};
+                              {"map", plot::calibration_json(k, description)}};
     fmt::print("{}\n", j.dump());
   }
 }
@@ -340,10 +334,10 @@ void run_render(const RenderOptions& o) {
   namespace fs = std::filesystem;
   fs::path sidecar = o.sidecar.empty() ? fs::path(o.map).replace_extension(".json") : fs::path(o.sidecar);
   double focal_length_m = 0;
-  const sensor::FocalRaster raster = raster_from_files(o.map, sidecar, &focal_length_m);
-  const cv::Size size = parse_plot_size(o.size, "--size");
+  const plot::FocalRaster raster = plot::raster_from_files(o.map, sidecar, &focal_length_m);
+  const cv::Size size = plot::parse_plot_size(o.size, "--size");
 
-  sensor::FocalMapStyle style;
+  plot::FocalMapStyle style;
   style.title = o.title.empty() ? fs::path(o.map).filename().string() : o.title;
   style.focal_length_m = focal_length_m;
   if (!o.range.empty()) style.range_w_m2 = parse_pair(o.range, "--range-w-m2");
@@ -356,17 +350,17 @@ void run_render(const RenderOptions& o) {
                         "slits", sidecar.string());
     style.mask = nslit_mask(o, focal_length_m);
   }
-  const sensor::Figure fig = sensor::focal_map_figure(raster, style);
-  const sensor::ColorScale& scale = fig.axes().colour_bar->scale;
-  write_png_atomically(o.out, fig.render(size));
-  const sensor::FocalRasterCalibration k = sensor::calibration_of(raster, focal_length_m);
+  const plot::Figure fig = plot::focal_map_figure(raster, style);
+  const plot::ColorScale& scale = fig.axes().colour_bar->scale;
+  plot::write_png_atomically(o.out, fig.render(size));
+  const plot::FocalRasterCalibration k = plot::calibration_of(raster, focal_length_m);
   log_info("render: wrote {} ({}x{} px), map {}x{} px, integral {:.4g} W", o.out, size.width, size.height, k.cols,
            k.rows, k.integral_w);
   if (o.json) {
     const nlohmann::json j = {{"out", o.out},
                               {"width_px", size.width},
                               {"height_px", size.height},
-                              {"map", calibration_json(k)},
+                              {"map", plot::calibration_json(k)},
                               {"colour_min_w_m2", scale.empty ? 0.0 : scale.min},
                               {"colour_max_w_m2", scale.empty ? 0.0 : scale.max}};
     fmt::print("{}\n", j.dump());

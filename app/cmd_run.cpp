@@ -1,6 +1,6 @@
 // stray run: the whole chain of a scenario (CLI.md "stray run"): baffle → PST (exit and focal) →
 // albedo cases → exit/focal irradiance and the Sun → orbit → detection → figures → report.
-// Outputs go to DIR.tmp and the folder is renamed onto DIR at the end (app/output_file.h
+// Outputs go to DIR.tmp and the folder is renamed onto DIR at the end (core/output_file.h
 // replace_folder_atomically), so an interrupted or failed run leaves the previous report intact;
 // bad scenarios fail before any folder exists.
 #include <chrono>
@@ -16,16 +16,16 @@
 #include <tbb/task_arena.h>
 
 #include "app/command_registry.h"
-#include "app/log.h"
-#include "app/output_file.h"
-#include "app/run_chain.h"
-#include "app/run_figures.h"
-#include "app/run_report.h"
-#include "app/run_setup.h"
-#include "app/scenario.h"
-#include "geometry/error.h"
-#include "geometry/interrupt.h"
-#include "geometry/work_share.h"
+#include "core/log.h"
+#include "core/output_file.h"
+#include "study/chain.h"
+#include "study/report_figures.h"
+#include "study/report.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/work_share.h"
 #include "stray/version.h"
 
 namespace stray::app {
@@ -56,7 +56,7 @@ std::string shell_output(const std::string& command) {
 
 // HEAD of the source checkout the executable was built from, read at run time (never invented):
 // "unknown" when that folder is not a git checkout or git is missing.
-void git_revision(RunMeta& meta) {
+void git_revision(study::RunMeta& meta) {
   meta.git_revision_source = fmt::format("git rev-parse HEAD in {} at run time", kSourceDir);
   std::error_code ec;
   if (!fs::exists(fs::path(kSourceDir) / ".git", ec)) {
@@ -76,11 +76,11 @@ void git_revision(RunMeta& meta) {
 
 void run_command(const RunOptions& o, const GlobalOptions& global) {
   if (o.print_defaults) {
-    fmt::print("{}", scenario_reference());
+    fmt::print("{}", study::scenario_reference());
     return;
   }
   const auto t_setup = Clock::now();
-  Scenario scenario = o.scenario.empty() ? Scenario::defaults() : Scenario::load(o.scenario);
+  study::Scenario scenario = o.scenario.empty() ? study::Scenario::defaults() : study::Scenario::load(o.scenario);
   for (const auto& kv : o.sets) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) throw_input_error("--set '{}': expected KEY=VALUE", kv);
@@ -89,9 +89,9 @@ void run_command(const RunOptions& o, const GlobalOptions& global) {
   const fs::path dir = o.out;
   if (dir.empty()) throw_input_error("--out: empty folder name");
   if (fs::exists(dir) && !fs::is_directory(dir)) throw_input_error("--out {}: exists and is not a folder", o.out);
-  const RunSetup setup = setup_run(scenario, o.quick, global.seed);
+  const study::RunSetup setup = study::setup_run(scenario, o.quick, global.seed);
 
-  RunMeta meta;
+  study::RunMeta meta;
   meta.version = kVersion;
   meta.seed = global.seed;
   meta.threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
@@ -103,19 +103,19 @@ void run_command(const RunOptions& o, const GlobalOptions& global) {
            meta.threads);
 
   const auto t_start = Clock::now();
-  const ChainResult result = run_chain(setup, [&](int i, int n, const std::string& what) {
+  const study::ChainResult result = study::run_chain(setup, [&](int i, int n, const std::string& what) {
     throw_if_stopped();  // between stages (the estimators also stop within a block)
     log_info("run: [{}/{}] {} (t = {:.1f} s)", i, n, what, std::chrono::duration<double>(Clock::now() - t_start).count());
   });
   const auto t_fig = Clock::now();
-  std::vector<RunFigure> figures;
+  std::vector<study::RunFigure> figures;
   if (setup.plots) {
     log_info("run: figures");
-    figures = run_figures(setup, result);
+    figures = study::run_figures(setup, result);
   }
   meta.figures_seconds = std::chrono::duration<double>(Clock::now() - t_fig).count();
 
-  replace_folder_atomically(dir, [&](const fs::path& tmp) { write_run_outputs(tmp, setup, result, figures, meta); });
+  replace_folder_atomically(dir, [&](const fs::path& tmp) { study::write_run_outputs(tmp, setup, result, figures, meta); });
   log_info("run: wrote {}/report.md, report.html, summary.json and CSVs in {:.1f} s", dir.string(),
            std::chrono::duration<double>(Clock::now() - t_setup).count());
 }

@@ -12,15 +12,15 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
-#include "app/log.h"
-#include "app/plot_output.h"
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/log.h"
+#include "plot/picture_files.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "sensor/band_scan.h"
 #include "sensor/detection.h"
 #include "sensor/photometry.h"
-#include "sensor/plot_presets.h"
-#include "sensor/plot_slit_crossing.h"
+#include "plot/presets.h"
+#include "plot/slit_crossing.h"
 #include "sensor/pmt_budget.h"
 #include "sensor/slit_simulation.h"
 #include "sensor/star_catalog.h"
@@ -31,6 +31,7 @@ namespace {
 
 using nlohmann::json;
 using namespace stray::sensor;
+using namespace stray::plot;
 
 sensor::StarmapperInputs parse_sets(const std::vector<std::string>& sets) {
   sensor::StarmapperInputs in;
@@ -239,7 +240,7 @@ void run_slit(const SlitOptions& o, const GlobalOptions& global) {
     throw_input_error("--plot {}: a plot image must be a .png file", o.plot);
   if (!o.composite.empty() && std::filesystem::path(o.composite).extension() != ".png")
     throw_input_error("--composite {}: the composite image must be a .png file", o.composite);
-  const cv::Size composite_size = parse_plot_size(o.composite_size, "--composite-size");
+  const cv::Size composite_size = plot::parse_plot_size(o.composite_size, "--composite-size");
   if (composite_size.width < 700 || composite_size.height < 450)
     throw_input_error("--composite-size {}: must be at least 700x450", o.composite_size);
   NSlitDesign design;
@@ -327,7 +328,7 @@ void run_slit(const SlitOptions& o, const GlobalOptions& global) {
                   {"dR_from_dt1_deg", rad_to_deg(drdt1 * st.t1_std_s)}};
   }
   if (!o.plot.empty()) {
-    write_figure_png(o.plot, slit_plot(o, clean, m, p_eff));
+    plot::write_figure_png(o.plot, slit_plot(o, clean, m, p_eff));
     log_info("slit: wrote {}", o.plot);
   }
   if (!o.composite.empty()) {
@@ -341,7 +342,7 @@ void run_slit(const SlitOptions& o, const GlobalOptions& global) {
         fmt::format("Star of m {:g} ({} spot r = {:g}°) crossing the N-slit at R = {:g}°, ω = {:.3g}°/s", o.magnitude,
                     o.spot, o.spot_radius_deg, o.latitude_deg, rad_to_deg(omega)),
         composite_size);
-    write_png_atomically(o.composite, comp.image);
+    plot::write_png_atomically(o.composite, comp.image);
     j["composite"] = {{"file", o.composite}, {"spot_power_w", spot_power_w}, {"frames", json::array()}};
     for (const auto& fr : comp.frames)
       j["composite"]["frames"].push_back({{"time_s", fr.time_s},

@@ -2,7 +2,7 @@
 // Exit status (CLI.md): 0 success, 2 bad input or usage, 1 internal error; 130 / 143 when stopped
 // by SIGINT / SIGTERM (128 + signal; a second signal ends the process at once).
 // Under mpirun (app/mpi_context.h) every rank parses the same command line and runs the same
-// command; the estimators share their path blocks out (geometry/work_share.h); only rank 0 prints
+// command; the estimators share their path blocks out (core/work_share.h); only rank 0 prints
 // results and writes files.
 #include <signal.h>
 
@@ -17,11 +17,11 @@
 #include <oneapi/tbb/global_control.h>
 
 #include "app/command_registry.h"
-#include "app/log.h"
+#include "core/log.h"
 #include "app/mpi_context.h"
-#include "geometry/error.h"
-#include "geometry/interrupt.h"
-#include "geometry/work_share.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/work_share.h"
 #include "stray/version.h"
 
 namespace {
@@ -52,6 +52,7 @@ struct Failure {
 
 int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failure) {
   using namespace stray::app;
+  using namespace stray;
   GlobalOptions global;
   CLI::App app{"stray: ray-traced stray-light and baffle analysis for satellite star sensors.\n"
                "Units: SI inside; degrees, km and mm at the boundary, named in every flag and key."};
@@ -119,9 +120,9 @@ int main(int argc, char** argv) {
     mpi.install_work_share();
     if (mpi.rank() != 0) {
       // Only rank 0 prints results, progress and warnings (the same on every rank);
-      // app/output_file.h: only rank 0 writes files.
+      // core/output_file.h: only rank 0 writes files.
       if (!std::freopen("/dev/null", "w", stdout)) return kExitInternal;
-      stray::app::set_log_level(stray::app::LogLevel::error);
+      stray::set_log_level(stray::LogLevel::error);
     }
     Failure failure;
     try {

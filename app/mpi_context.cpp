@@ -4,9 +4,9 @@
 #include <cstdlib>
 #include <span>
 
-#include "geometry/error.h"
-#include "geometry/interrupt.h"
-#include "geometry/work_share.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/work_share.h"
 
 #ifdef STRAY_HAVE_MPI
 #define OMPI_SKIP_MPICXX 1  // the C API only (the C++ bindings are deprecated)

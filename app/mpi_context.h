@@ -18,7 +18,7 @@ class MpiContext {
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
   bool active() const { return active_; }
-  // Install this job as the process-wide geometry/work_share.h (sum_across_ranks = MPI_Allreduce).
+  // Install this job as the process-wide core/work_share.h (sum_across_ranks = MPI_Allreduce).
   void install_work_share() const;
   // The end of this rank's run with `exit_code`. Every rank meets the others in a barrier (on a
   // communicator of its own, so it cannot be confused with an estimator's collective). After a

@@ -16,8 +16,8 @@
 
 #include "geometry/baffle_builder.h"
 #include "geometry/mesh_io.h"
-#include "geometry/random.h"
-#include "geometry/units.h"
+#include "core/random.h"
+#include "core/units.h"
 #include "raytrace/collimated_source.h"
 #include "raytrace/material_map.h"
 #include "raytrace/pst_problem.h"

@@ -1,1 +1,1 @@
-stray_library(geometry DEPS Eigen3::Eigen assimp::assimp fmt::fmt)
+stray_library(geometry DEPS stray::core Eigen3::Eigen assimp::assimp fmt::fmt)

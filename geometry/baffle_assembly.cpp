@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "geometry/baffle_builder.h"
-#include "geometry/error.h"
+#include "core/error.h"
 #include "geometry/solid_of_revolution.h"
-#include "geometry/units.h"
+#include "core/units.h"
 
 namespace stray::geometry {
 

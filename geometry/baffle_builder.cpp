@@ -9,9 +9,9 @@
 
 #include <fmt/format.h>
 
-#include "geometry/error.h"
+#include "core/error.h"
 #include "geometry/solid_of_revolution.h"
-#include "geometry/units.h"
+#include "core/units.h"
 
 namespace stray::geometry {
 

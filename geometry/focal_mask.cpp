@@ -4,8 +4,8 @@
 
 #include <fmt/format.h>
 
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace stray::geometry {
 

@@ -16,7 +16,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include "geometry/error.h"
+#include "core/error.h"
 
 namespace stray::geometry {
 namespace fs = std::filesystem;

@@ -53,7 +53,7 @@ std::vector<std::string> export_extensions();
 
 // Write a mesh by the extension of `path` (see the table above), in `unit`. Throws InputError
 // naming the file for an unknown extension, an empty mesh or a failed write. `path` is written
-// directly: callers wrap this in app::commit_file_atomically for the final output.
+// directly: callers wrap this in core/output_file.h commit_file_atomically for the final output.
 void export_mesh(const Mesh& mesh, const std::string& path, LengthUnit unit = LengthUnit::mm);
 
 }  // namespace stray::geometry

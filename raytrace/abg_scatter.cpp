@@ -4,8 +4,8 @@
 #include <cmath>
 #include <functional>
 
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace stray::raytrace {
 namespace {

@@ -24,7 +24,7 @@
 
 #include <Eigen/Core>
 
-#include "geometry/random.h"
+#include "core/random.h"
 #include "raytrace/scatter_sample.h"
 
 namespace stray::raytrace {

@@ -7,10 +7,10 @@
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 
-#include "geometry/error.h"
-#include "geometry/interrupt.h"
-#include "geometry/units.h"
-#include "geometry/work_share.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/units.h"
+#include "core/work_share.h"
 #include "raytrace/forward_estimator.h"
 #include "raytrace/scatter_frame.h"
 #include "raytrace/simple_scatter.h"
@@ -68,10 +68,9 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   const PstCurve direct = estimate_forward(problem, directions, direct_options, false);
 
   // Scattered light: adjoint paths, block tallies of n_dirs each (tally of direction j in block b
-  // at b·n_dirs + j). Under MPI this rank traces only the blocks it owns (geometry/work_share.h).
+  // at b·n_dirs + j). Under MPI this rank traces only the blocks it owns (core/work_share.h).
   const WorkShare& share = work_share();
-  std::size_t owned_blocks = 0;
-  for (std::uint64_t b = 0; b < n_blocks; ++b) owned_blocks += share.owns(b) ? 1 : 0;
+  const std::size_t owned_blocks = share.owned_count(n_blocks);
   std::vector<Tally> blocks(n_blocks * n_dirs, Tally(options.max_order, parts));
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, n_blocks, 1), [&](const tbb::blocked_range<std::uint64_t>& range) {

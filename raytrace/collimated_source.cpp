@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/scatter_frame.h"
 
 namespace stray::raytrace {

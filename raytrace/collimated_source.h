@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "geometry/random.h"
+#include "core/random.h"
 #include "raytrace/scene.h"
 
 namespace stray::raytrace {

@@ -37,7 +37,7 @@ struct FocalMapSpec {
 struct FocalMapResult {
   FocalMapSpec spec;
   double focal_length_m = 0.0;
-  // Row-major, rows × cols; row 0 at +y (top), column 0 at −x (left), as sensor/plot_raster.h.
+  // Row-major, rows × cols; row 0 at +y (top), column 0 at −x (left), as plot/raster.h.
   std::vector<double> irradiance_w_m2;      // collimated: for E_in = 1 W/m²; mixture: W/m²
   double direct_power_w = 0.0;              // landing on the map, order 0 (collimated: E_in = 1 W/m²)
   double scattered_power_w = 0.0;           // landing on the map, orders ≥ 1

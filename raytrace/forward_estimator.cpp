@@ -9,10 +9,10 @@
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 
-#include "geometry/error.h"
-#include "geometry/interrupt.h"
-#include "geometry/units.h"
-#include "geometry/work_share.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/units.h"
+#include "core/work_share.h"
 #include "raytrace/scatter_frame.h"
 #include "raytrace/tally_reduce.h"
 
@@ -242,10 +242,9 @@ PstPoint estimate_forward_mixture(const PstProblem& problem, std::span<const Sou
   const std::size_t parts = problem.scene->part_count();
   const std::uint64_t n_paths = options.paths_per_angle;
   const std::size_t n_blocks = static_cast<std::size_t>((n_paths + kPathsPerBlock - 1) / kPathsPerBlock);
-  // Under MPI this rank traces only the blocks it owns (geometry/work_share.h).
+  // Under MPI this rank traces only the blocks it owns (core/work_share.h).
   const WorkShare& share = work_share();
-  std::size_t owned = 0;
-  for (std::size_t block = 0; block < n_blocks; ++block) owned += share.owns(block) ? 1 : 0;
+  const std::size_t owned = share.owned_count(n_blocks);
   std::vector<Tally> block_tallies(n_blocks, Tally(options.max_order, parts));
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks, 1), [&](const tbb::blocked_range<std::size_t>& range) {
@@ -279,10 +278,9 @@ PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirec
   for (const auto& d : directions)
     sources.emplace_back(d, problem.scene->vertices_m(), problem.receiver.aperture_radius_m());
 
-  // Under MPI this rank traces only the tasks (angle, block) it owns (geometry/work_share.h).
+  // Under MPI this rank traces only the tasks (angle, block) it owns (core/work_share.h).
   const WorkShare& share = work_share();
-  std::size_t owned = 0;
-  for (std::size_t task = 0; task < n_tasks; ++task) owned += share.owns(task) ? 1 : 0;
+  const std::size_t owned = share.owned_count(n_tasks);
   std::vector<Tally> block_tallies(n_tasks, Tally(options.max_order, parts));
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_tasks, 1), [&](const tbb::blocked_range<std::size_t>& range) {

@@ -1,6 +1,6 @@
 #include "raytrace/material_map.h"
 
-#include "geometry/error.h"
+#include "core/error.h"
 
 namespace stray::raytrace {
 

@@ -20,7 +20,7 @@
 #include <Eigen/Core>
 
 #include "geometry/focal_mask.h"
-#include "geometry/random.h"
+#include "core/random.h"
 
 namespace stray::raytrace {
 

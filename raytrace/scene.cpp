@@ -11,7 +11,7 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
-#include "geometry/error.h"
+#include "core/error.h"
 
 namespace stray::raytrace {
 namespace {

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
-#include "geometry/random.h"
-#include "geometry/units.h"
+#include "core/random.h"
+#include "core/units.h"
 #include "raytrace/scatter_sample.h"
 
 namespace stray::raytrace {

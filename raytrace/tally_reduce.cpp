@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "geometry/error.h"
-#include "geometry/work_share.h"
+#include "core/error.h"
+#include "core/work_share.h"
 
 namespace stray::raytrace {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// Sum block tallies over the ranks of an MPI job (geometry/work_share.h): each rank has filled
+// Sum block tallies over the ranks of an MPI job (core/work_share.h): each rank has filled
 // only the blocks it owns and left the others zero; afterwards every rank holds every block's
 // tally exactly as a single process computes it (every element is non-zero on at most one rank,
 // x + 0 = x; path counts round-trip exactly through double below 2^53). All of a Tally is

@@ -1,1 +1,1 @@
-stray_library(sensor DEPS stray::geometry opencv_core opencv_imgproc opencv_imgcodecs)
+stray_library(sensor DEPS stray::geometry)

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "geometry/error.h"
+#include "core/error.h"
 #include "sensor/photometry.h"
 
 namespace stray::sensor {

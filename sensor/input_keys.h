@@ -8,7 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "geometry/error.h"
+#include "core/error.h"
 
 namespace stray::sensor {
 

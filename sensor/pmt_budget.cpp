@@ -4,9 +4,9 @@
 
 #include <fmt/format.h>
 
-#include "geometry/error.h"
+#include "core/error.h"
 #include "geometry/focal_mask.h"
-#include "geometry/units.h"
+#include "core/units.h"
 #include "sensor/photometry.h"
 
 namespace stray::sensor {

@@ -5,9 +5,9 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
-#include "geometry/error.h"
-#include "geometry/random.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/random.h"
+#include "core/units.h"
 
 namespace stray::sensor {
 namespace {

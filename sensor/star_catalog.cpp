@@ -7,8 +7,8 @@
 #include <fstream>
 #include <optional>
 
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace stray::sensor {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace stray::sensor {
 

@@ -8,8 +8,8 @@
 #include <cmath>
 
 #include "albedo/csv_grid.h"
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "test_files.h"
 
 namespace stray::albedo {

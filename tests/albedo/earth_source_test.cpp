@@ -4,7 +4,7 @@
 //     E_exit = Σ_k E_n,k · PST_exit(s_k)
 // (PST per unit normal irradiance, MODEL.md §1). Two independent estimates of it:
 //  (a) the binned spectrum E_n(θ) (0.25° bins) convolved with a forward PST curve sampled every 1°
-//      in θ at ψ = 0 (log-linear interpolation, bin centres; albedo/pst_curve.h; the vaned baffle
+//      in θ at ψ = 0 (log-linear interpolation, bin centres; albedo/pst_table.h; the vaned baffle
 //      is taken as axially symmetric), 1σ from the independent per-angle errors;
 //  (b) one forward mixture trace that samples cells in proportion to E_n,k and traces each path
 //      from that cell's direction through the meshed baffle (albedo/earth_source.h), 1σ of the mean.
@@ -28,9 +28,9 @@
 #include <gtest/gtest.h>
 #include <oneapi/tbb/task_arena.h>
 
-#include "albedo/pst_curve.h"
+#include "albedo/pst_table.h"
 #include "geometry/baffle_builder.h"
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/forward_estimator.h"
 #include "raytrace/material_map.h"
 
@@ -50,13 +50,13 @@ struct BaffleProblem {
   }
 };
 
-PstCurve curve_from(const raytrace::PstCurve& c, std::size_t stride) {
+PstTable curve_from(const raytrace::PstCurve& c, std::size_t stride) {
   std::vector<PstSample> samples;
   for (std::size_t i = 0; i < c.points.size(); i += stride) {
     const auto& p = c.points[i];
     samples.push_back({deg_to_rad(p.theta_deg), deg_to_rad(p.psi_deg), p.pst.mean, p.pst.std_error});
   }
-  return PstCurve(std::move(samples), "forward");
+  return PstTable(std::move(samples), "forward");
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -13,7 +13,7 @@
 
 #include "albedo/albedo_scene.h"
 #include "albedo/entrance_irradiance.h"
-#include "geometry/units.h"
+#include "core/units.h"
 
 namespace stray::albedo {
 namespace {

@@ -9,7 +9,7 @@
 #include "albedo/albedo_scene.h"
 #include "albedo/entrance_irradiance.h"
 #include "albedo/synthetic_grid.h"
-#include "geometry/units.h"
+#include "core/units.h"
 
 namespace stray::albedo {
 namespace {

@@ -13,8 +13,8 @@
 
 #include "albedo/orbit.h"
 #include "albedo/solar_ephemeris.h"
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace stray::albedo {
 namespace {

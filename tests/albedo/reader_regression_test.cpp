@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "albedo/toms_grid.h"
-#include "geometry/error.h"
+#include "core/error.h"
 
 namespace stray::albedo {
 namespace {

@@ -12,8 +12,8 @@
 
 #include "albedo/synthetic_grid.h"
 #include "albedo/toms_grid.h"
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "test_files.h"
 
 namespace stray::albedo {

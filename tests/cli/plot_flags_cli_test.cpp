@@ -1,6 +1,6 @@
 // End-to-end runs of the `--plot FILE.png` flags of `stray pst`, `stray albedo` and `stray starmap
 // slit` (issue 7): each writes a PNG that OpenCV reads back at the stated figure size (1000 × 650,
-// the default of sensor::Figure) and that is not blank (a white canvas with axes, curves and text
+// the default of plot::Figure) and that is not blank (a white canvas with axes, curves and text
 // has many non-white pixels and several distinct colours: the palette curves are not grey).
 // A .jpg name is refused before any work with exit 2, naming --plot, and leaves no file behind.
 #include <gtest/gtest.h>

@@ -15,7 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/cli_run.h"
-#include "app/plot_output.h"
+#include "plot/picture_files.h"
 
 namespace {
 using stray::test::CliRun;
@@ -28,12 +28,12 @@ fs::path scratch() { return stray::test::scratch_dir("stray_render_cli"); }
 
 // A star image of power P on a 200 × 200 raster, saved as map.png/.tiff/.json in `dir`.
 double make_map(const fs::path& dir) {
-  stray::sensor::FocalRaster r = stray::sensor::FocalRaster::zeros(200, 200, 8e-3, 8e-3);
+  stray::plot::FocalRaster r = stray::plot::FocalRaster::zeros(200, 200, 8e-3, 8e-3);
   const double power_w = 2e-9;
   r.add_gaussian_spot(1e-3, 0.5e-3, 0.08e-3, power_w);
-  stray::sensor::FocalMapStyle style;
+  stray::plot::FocalMapStyle style;
   style.focal_length_m = 0.06;
-  stray::app::write_focal_map(dir / "map.png", r, style);
+  stray::plot::write_focal_map(dir / "map.png", r, style);
   return power_w;
 }
 

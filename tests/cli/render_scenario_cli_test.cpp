@@ -28,11 +28,11 @@
 #include "albedo/albedo_scene.h"
 #include "albedo/earth_source.h"
 #include "albedo/entrance_irradiance.h"
-#include "app/run_setup.h"
-#include "app/scenario.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
 #include "cli/cli_run.h"
 #include "cli/test_obj.h"
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/material_map.h"
 #include "raytrace/scene.h"
 
@@ -106,7 +106,7 @@ TEST(RenderScenarioCli, EarthMapIsCalibratedAndMatchesTraceEarthAndDirectClosedF
 
   // The same case in process, through the library.
   using namespace stray;
-  const app::RunSetup setup = app::setup_run(app::Scenario::load(toml), false, 1);
+  const study::RunSetup setup = study::setup_run(study::Scenario::load(toml), false, 1);
   const albedo::AlbedoScene earth = albedo::orbit_frame_scene(setup.earth_radius_m, 500e3, deg_to_rad(22.5),
                                                               setup.sun_theta_rad, setup.sun_phi_rad, {}, setup.solar_w_m2);
   const raytrace::Scene scene(setup.mesh);

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "geometry/error.h"
+#include "core/error.h"
 
 namespace stray::fuzz {
 

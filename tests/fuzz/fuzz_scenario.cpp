@@ -1,17 +1,17 @@
-// libFuzzer target: the scenario parser and schema check (app/scenario.h) on arbitrary bytes, then
+// libFuzzer target: the scenario parser and schema check (study/scenario.h) on arbitrary bytes, then
 // stage 0 of `stray run` (setup_run: every range check, the generated baffle, the albedo cases)
 // when the scenario names no file to read (baffle.mesh, earth.grid_file), so the fuzzer never
 // opens an arbitrary path.
-#include "app/run_setup.h"
-#include "app/scenario.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return stray::fuzz::feed(data, size, [](std::istream& in) {
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    const auto scenario = stray::app::Scenario::parse(text, "/nonexistent/fuzz.toml");
+    const auto scenario = stray::study::Scenario::parse(text, "/nonexistent/fuzz.toml");
     (void)scenario.to_json().dump();
     if (scenario.given("baffle.mesh") || scenario.given("earth.grid_file")) return;
-    (void)stray::app::setup_run(scenario, true, 1);
+    (void)stray::study::setup_run(scenario, true, 1);
   });
 }

@@ -13,10 +13,10 @@
 #include <gtest/gtest.h>
 
 #include "geometry/baffle_builder.h"
-#include "geometry/error.h"
+#include "core/error.h"
 #include "geometry/mesh_checks.h"
 #include "geometry/mesh_raycast.h"
-#include "geometry/units.h"
+#include "core/units.h"
 
 namespace stray::geometry {
 namespace {

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/error.h"
-#include "geometry/random.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/random.h"
+#include "core/units.h"
 
 namespace stray::geometry {
 namespace {

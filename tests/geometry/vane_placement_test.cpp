@@ -17,8 +17,8 @@
 
 #include "geometry/baffle_builder.h"
 #include "geometry/mesh_raycast.h"
-#include "geometry/random.h"
-#include "geometry/units.h"
+#include "core/random.h"
+#include "core/units.h"
 
 namespace stray::geometry {
 namespace {

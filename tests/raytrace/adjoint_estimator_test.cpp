@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/material_map.h"
 #include "raytrace/test_meshes.h"
 

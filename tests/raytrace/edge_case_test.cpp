@@ -20,7 +20,7 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/material_map.h"
 #include "raytrace/pst_problem.h"
 #include "raytrace/scene.h"

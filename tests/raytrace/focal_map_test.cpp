@@ -20,7 +20,7 @@
 #include <gtest/gtest.h>
 #include <oneapi/tbb/task_arena.h>
 
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/forward_estimator.h"
 #include "raytrace/material_map.h"
 #include "raytrace/test_meshes.h"

@@ -1,16 +1,16 @@
-// A stop request (Ctrl-C: geometry/interrupt.h) ends an estimator within one block of paths:
+// A stop request (Ctrl-C: core/interrupt.h) ends an estimator within one block of paths:
 // every block starts with throw_if_stopped(), and a block of 1024 paths takes milliseconds, so a
 // run of millions of paths requested to stop must throw stray::Interrupted well within a second
 // (here: < 1 s after the request, from another thread, as the signal handler does), and a request
 // made before the run stops it before any path.
-#include "geometry/interrupt.h"
+#include "core/interrupt.h"
 
 #include <chrono>
 #include <thread>
 
 #include <gtest/gtest.h>
 
-#include "geometry/units.h"
+#include "core/units.h"
 #include "raytrace/adjoint_estimator.h"
 #include "raytrace/forward_estimator.h"
 #include "raytrace/material_map.h"

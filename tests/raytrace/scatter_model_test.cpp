@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace stray::raytrace {
 namespace {

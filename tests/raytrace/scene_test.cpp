@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/error.h"
-#include "geometry/random.h"
+#include "core/error.h"
+#include "core/random.h"
 #include "raytrace/test_meshes.h"
 
 namespace stray::raytrace {

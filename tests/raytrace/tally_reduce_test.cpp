@@ -14,8 +14,8 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/units.h"
-#include "geometry/work_share.h"
+#include "core/units.h"
+#include "core/work_share.h"
 #include "raytrace/adjoint_estimator.h"
 #include "raytrace/forward_estimator.h"
 #include "raytrace/material_map.h"

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "geometry/mesh.h"
-#include "geometry/units.h"
+#include "core/units.h"
 
 namespace stray::raytrace::test {
 

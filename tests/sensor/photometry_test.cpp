@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/error.h"
+#include "core/error.h"
 #include "sensor/photometry.h"
 
 namespace stray::sensor {

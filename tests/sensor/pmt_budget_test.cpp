@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/error.h"
+#include "core/error.h"
 #include "sensor/detection.h"
 #include "sensor/pmt_budget.h"
 

@@ -15,7 +15,7 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/units.h"
+#include "core/units.h"
 #include "sensor/slit_simulation.h"
 
 namespace stray::sensor {

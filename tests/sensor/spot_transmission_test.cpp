@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/random.h"
-#include "geometry/units.h"
+#include "core/random.h"
+#include "core/units.h"
 #include "sensor/spot_transmission.h"
 #include "sensor/starmapper.h"
 

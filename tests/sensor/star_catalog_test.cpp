@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/error.h"
-#include "geometry/units.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "sensor/star_catalog.h"
 
 namespace stray::sensor {

@@ -15,8 +15,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "geometry/random.h"
-#include "geometry/units.h"
+#include "core/random.h"
+#include "core/units.h"
 #include "sensor/starmapper.h"
 
 namespace stray::sensor {

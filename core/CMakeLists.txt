@@ -1,0 +1,1 @@
+stray_library(core DEPS fmt::fmt)
