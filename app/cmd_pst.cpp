@@ -15,6 +15,7 @@
 #include "core/log.h"
 #include "core/output_file.h"
 #include "plot/picture_files.h"
+#include "study/pst_output.h"
 #include "study/pst_trace.h"
 #include "study/range_parse.h"
 #include "study/run_setup.h"
@@ -173,38 +174,10 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   return job;
 }
 
-std::string csv_of(const raytrace::PstCurve& curve) {
-  std::string text = "theta_deg,psi_deg,pst,pst_err,direct,scattered,order1,order2,order3plus\n";
-  for (const auto& p : curve.points) {
-    auto order = [&](std::size_t k) { return k < p.by_order.size() ? p.by_order[k] : 0.0; };
-    double order3plus = 0.0;
-    for (std::size_t k = 3; k < p.by_order.size(); ++k) order3plus += p.by_order[k];
-    text += fmt::format("{},{},{:.9g},{:.4g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", p.theta_deg, p.psi_deg, p.pst.mean,
-                        p.pst.std_error, p.direct.mean, p.scattered.mean, order(1), order(2), order3plus);
-  }
-  return text;
-}
-
 nlohmann::json json_of(const raytrace::PstCurve& curve, const PstJob& job, const raytrace::Scene& scene,
                        const std::vector<raytrace::ScatterModel>& materials, const std::string& scenario,
                        std::uint64_t seed, double seconds) {
-  nlohmann::json points = nlohmann::json::array();
-  for (const auto& p : curve.points) {
-    nlohmann::json by_part = nlohmann::json::object();
-    for (const auto& [name, value] : p.by_part) by_part[name] = value;
-    points.push_back({{"theta_deg", p.theta_deg},
-                      {"psi_deg", p.psi_deg},
-                      {"pst", p.pst.mean},
-                      {"pst_err", p.pst.std_error},
-                      {"rel_err", p.pst.rel_error()},
-                      {"direct", p.direct.mean},
-                      {"direct_err", p.direct.std_error},
-                      {"scattered", p.scattered.mean},
-                      {"scattered_err", p.scattered.std_error},
-                      {"by_order", p.by_order},
-                      {"by_part", by_part},
-                      {"truncated_fraction", p.truncated_fraction}});
-  }
+  const nlohmann::json points = study::pst_points_json(curve);
   nlohmann::json parts = nlohmann::json::array();
   for (std::size_t i = 0; i < scene.part_count(); ++i)
     parts.push_back({{"name", scene.part_name(static_cast<int>(i))}, {"material", materials[i].description()}});
@@ -242,41 +215,10 @@ double field_edge_deg(const PstJob& job, double azimuth_deg) {
 // The curve at the first azimuth (the only one unless a scenario lists several).
 plot::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o, const PstJob& job) {
   const double psi_deg = job.azimuths_deg.front();
-  plot::PstPlot plot;
-  plot.title = fmt::format("PST of {} ({}, {}, {} paths/angle, psi = {} deg)",
-                           std::filesystem::path(job.mesh_label).filename().string(), job.receiver.name(), curve.method,
-                           curve.paths_per_angle, psi_deg);
-  auto add = [&](std::string label, plot::LineStyle line, plot::Marker marker, auto value, auto error) {
-    plot::PstPlotCurve c;
-    c.label = std::move(label);
-    c.line = line;
-    c.marker = marker;
-    for (const auto& p : curve.points) {
-      if (p.psi_deg != psi_deg) continue;
-      c.theta_deg.push_back(p.theta_deg);
-      c.pst.push_back(value(p));
-      if (error) c.pst_err.push_back(error(p));
-    }
-    plot.curves.push_back(std::move(c));
-  };
-  using P = raytrace::PstPoint;
-  using Err = double (*)(const P&);
-  auto order = [](const P& p, std::size_t k) { return k < p.by_order.size() ? p.by_order[k] : 0.0; };
-  add("total (1σ)", plot::LineStyle::solid, plot::Marker::circle, [](const P& p) { return p.pst.mean; },
-      Err([](const P& p) { return p.pst.std_error; }));
-  add("direct", plot::LineStyle::dashed, plot::Marker::none, [](const P& p) { return p.direct.mean; },
-      Err([](const P& p) { return p.direct.std_error; }));
-  add("scattered", plot::LineStyle::dashed, plot::Marker::square, [](const P& p) { return p.scattered.mean; },
-      Err([](const P& p) { return p.scattered.std_error; }));
-  add("order 1", plot::LineStyle::dotted, plot::Marker::none, [&](const P& p) { return order(p, 1); }, Err(nullptr));
-  add("order 2", plot::LineStyle::dotted, plot::Marker::none, [&](const P& p) { return order(p, 2); }, Err(nullptr));
-  add("order 3+", plot::LineStyle::dotted, plot::Marker::none,
-      [&](const P& p) {
-        double sum = 0.0;
-        for (std::size_t k = 3; k < p.by_order.size(); ++k) sum += p.by_order[k];
-        return sum;
-      },
-      Err(nullptr));
+  plot::PstPlot plot = study::pst_breakdown_plot(
+      curve, psi_deg,
+      fmt::format("PST of {} ({}, {}, {} paths/angle, psi = {} deg)", std::filesystem::path(job.mesh_label).filename().string(),
+                  job.receiver.name(), curve.method, curve.paths_per_angle, psi_deg));
   plot.field_edge_deg = o.field_edge_deg ? *o.field_edge_deg : field_edge_deg(job, psi_deg);
   plot.exclusion_deg = o.exclusion_deg;
   return plot::pst_figure(plot);
@@ -332,7 +274,7 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
 
   const nlohmann::json j = json_of(curve, job, scene, problem.materials, o.scenario, global.seed, seconds);
   if (!o.out.empty()) {
-    write_file_atomically(o.out, [&](std::ostream& s) { s << (out_ext == ".csv" ? csv_of(curve) : j.dump(2) + "\n"); });
+    write_file_atomically(o.out, [&](std::ostream& s) { s << (out_ext == ".csv" ? study::pst_csv(curve) : j.dump(2) + "\n"); });
     log_info("pst: wrote {}", o.out);
   }
   if (!o.plot.empty()) {
@@ -342,7 +284,7 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
   if (o.json) {
     fmt::print("{}\n", j.dump(2));
   } else if (o.out.empty()) {
-    fmt::print("{}", csv_of(curve));
+    fmt::print("{}", study::pst_csv(curve));
   }
 }
 

@@ -30,6 +30,7 @@
 #include "plot/picture_files.h"
 #include "study/pst_trace.h"
 #include "study/run_setup.h"
+#include "study/scenario_focal_map.h"
 #include "study/scenario.h"
 #include "core/error.h"
 #include "geometry/focal_mask.h"
@@ -215,25 +216,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   const study::RunSetup setup = study::setup_run(study::Scenario::load(o.scenario), false, global.seed);
   const double h_km = o.altitude_km.value_or(setup.altitudes_km.front());
   const double phi_deg = o.elevation_deg.value_or(setup.elevations_deg.front());
-  const albedo::AlbedoScene earth =
-      albedo::orbit_frame_scene(setup.earth_radius_m, h_km * kKmToM, deg_to_rad(phi_deg), setup.sun_theta_rad,
-                                setup.sun_phi_rad, {}, setup.solar_w_m2);
-  albedo::IntegrationOptions integration = setup.integration;
-  integration.spectrum = false;
-  // The source as a mixture of collimated beams with their irradiances (W/m²): the Earth's cells,
-  // or the Sun alone (one beam of E_s from its direction, none when the Earth blocks it or it is
-  // behind the entrance plane).
   const bool sun = o.source == "sun";
-  albedo::EarthSource source;
-  const albedo::SunView sun_seen = albedo::sun_view(earth);
-  if (!sun) {
-    source = albedo::earth_source(albedo::sunlit_visible_cells(earth, setup.grid, integration));
-  } else if (sun_seen.in_front && !sun_seen.blocked_by_earth) {
-    source.directions = {{sun_seen.off_axis_rad, sun_seen.psi_rad}};
-    source.normal_irradiance_w_m2 = {setup.solar_w_m2};
-    source.total_normal_irradiance_w_m2 = setup.solar_w_m2;
-  }
-
   const double f_m = setup.focal_length_m;
   const auto b = setup.focal_mask.bounds_m();
   const double extent_m = 2 * std::max({std::abs(b[0]), std::abs(b[1]), std::abs(b[2]), std::abs(b[3])});
@@ -241,30 +224,16 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   raytrace::FocalMapSpec spec;
   spec.cols = spec.rows = o.pixels;
   spec.width_m = spec.height_m = width_m;
-
-  const raytrace::Scene scene(setup.mesh);
-  const raytrace::PstProblem problem = study::pst_problem(scene, setup.rules, setup.focal_receiver);
   raytrace::PstOptions options = setup.pst_options;
   const std::uint64_t rays = o.rays_opt && o.rays_opt->count() > 0 ? o.rays : RenderOptions::kScenarioRays;
   options.paths_per_angle = rays;
   if (o.max_order_opt && o.max_order_opt->count() > 0) options.max_order = o.max_order;
   const double sun_theta_deg = rad_to_deg(setup.sun_theta_rad), sun_phi_deg = rad_to_deg(setup.sun_phi_rad);
-  const bool lit = !source.directions.empty() && source.total_normal_irradiance_w_m2 > 0;
-  raytrace::FocalMapResult map;
-  if (lit) {
-    map = study::with_progress("render", options, [&](const raytrace::PstOptions& run) {
-      return raytrace::estimate_focal_map_mixture(problem, source.directions, source.normal_irradiance_w_m2, run, spec);
-    });
-  } else {
-    if (sun)
-      log_warn("render: the Sun is {} (H = {:g} km, φ = {:g}°): the map is zero",
-               sun_seen.blocked_by_earth ? "behind the Earth" : "behind the entrance plane", h_km, phi_deg);
-    else
-      log_warn("render: no sunlit visible Earth cell in front of the entrance (H = {:g} km, φ = {:g}°): the map is zero",
-               h_km, phi_deg);
-    map.spec = spec;
-    map.focal_length_m = f_m;
-  }
+  const study::ScenarioFocalMap traced = study::scenario_focal_map(
+      setup, h_km, phi_deg, sun ? study::MapSource::sun : study::MapSource::earth, options, spec);
+  const raytrace::FocalMapResult& map = traced.map;
+  const albedo::EarthSource& source = traced.source;
+  const albedo::SunView& sun_seen = traced.sun_seen;
 
   const plot::FocalRaster raster = raster_of(map);
   plot::FocalMapStyle style;
@@ -296,7 +265,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
       "as collimated sources carrying their normal irradiance E_n,k (sum {:.6g} W/m2), traced through the baffle {} "
       "and the ideal lens (f = {:g} mm, R = {:g} mm) with {} forward paths (seed {})",
       o.scenario, h_km, phi_deg, sun_theta_deg, sun_phi_deg, setup.grid.source(), setup.solar_w_m2,
-      source.directions.size(), rad_to_deg(integration.step_rad), source.total_normal_irradiance_w_m2,
+      source.directions.size(), rad_to_deg(traced.cell_step_rad), source.total_normal_irradiance_w_m2,
       setup.baffle_source, f_m * kMToMm, setup.aperture_radius_m * kMToMm, rays, global.seed);
   const plot::FocalRasterCalibration k = plot::write_focal_map(o.out, raster, style, size, description);
   const double power_w = map.direct_power_w + map.scattered_power_w;

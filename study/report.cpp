@@ -18,12 +18,6 @@ using nlohmann::json;
 std::string g3(double v) { return fmt::format("{:.3g}", v); }
 std::string pm(double v, double e) { return fmt::format("{:.3g} ± {:.2g}", v, e); }
 
-double order_sum(const raytrace::PstPoint& p, std::size_t from, std::size_t to) {
-  double s = 0;
-  for (std::size_t k = from; k < std::min(to, p.by_order.size()); ++k) s += p.by_order[k];
-  return s;
-}
-
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
 
 std::string required_text(const RequiredElevation& q, const RunSetup& s) {
@@ -167,15 +161,6 @@ json verdict_json(const Verdict& v) {
 }
 
 }  // namespace
-
-std::string pst_csv(const raytrace::PstCurve& curve) {
-  std::string text = "theta_deg,psi_deg,pst,pst_err,direct,scattered,order1,order2,order3plus\n";
-  for (const auto& p : curve.points)
-    text += fmt::format("{},{},{:.9g},{:.4g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", p.theta_deg, p.psi_deg, p.pst.mean,
-                        p.pst.std_error, p.direct.mean, p.scattered.mean, order_sum(p, 1, 2), order_sum(p, 2, 3),
-                        order_sum(p, 3, p.by_order.size()));
-  return text;
-}
 
 std::string albedo_cases_csv(const ChainResult& r) {
   std::string t =

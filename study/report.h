@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "study/chain.h"
+#include "study/pst_output.h"
 #include "study/report_figures.h"
 
 namespace stray::study {
@@ -24,8 +25,7 @@ struct RunMeta {
   double setup_seconds = 0, figures_seconds = 0;
 };
 
-// The CSV texts (also used by the tests' consistency checks).
-std::string pst_csv(const raytrace::PstCurve& curve);
+// The CSV texts (also used by the tests' consistency checks); pst_csv is in study/pst_output.h.
 std::string albedo_cases_csv(const ChainResult& r);
 std::string detection_csv(const ChainResult& r);
 std::string orbit_csv(const ChainResult& r);
