@@ -42,8 +42,8 @@ if(STRAY_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
 
-# Where the read-only reference data (TOMS, CERES) sits: ../shared/data beside the checkout.
-set(STRAY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Reference data folder")
+# The reference data the README, examples and tests use (TOMS 2005, CERES 2018; assets/data/README.md).
+set(STRAY_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/assets/data" CACHE PATH "Reference data folder (TOMS, CERES)")
 configure_file(cmake/version.h.in "${CMAKE_BINARY_DIR}/generated/stray/version.h" @ONLY)
 
 include(cmake/StrayLibrary.cmake)

@@ -3,7 +3,7 @@
 #   bash scripts/doc_pictures.sh [path/to/stray]        (default: build/app/stray)
 # Every picture is the output of the command printed above it; intermediate files (CSV, TIFF,
 # sidecar JSON, run folders) go to a scratch folder that is removed at the end. The reflectance
-# map uses the shared TOMS 2005 file when ../shared/data is present, else the synthetic map.
+# map uses the TOMS 2005 annual mean of assets/data.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 STRAY=${1:-build/app/stray}
@@ -12,7 +12,7 @@ DOC=assets/doc
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 BAFFLE=assets/baffles/starmapper_default.obj
-TOMS=../shared/data/toms/toms2005_annual_mean_L3.txt
+TOMS=assets/data/toms/toms2005_annual_mean_L3.txt
 run() { echo "+ stray $*" >&2; "$STRAY" --quiet "$@"; }
 
 # 1. PST curve of the default baffle: total with 1σ bars, direct, scattered, orders 1/2/3+.
@@ -32,7 +32,7 @@ cp "$TMP/earth_map.png" "$DOC/focal_map_earth.png"
 run starmap slit --latitude-deg 1 --no-noise --composite "$DOC/slit_crossing.png"
 run starmap slit --latitude-deg 1 --threshold 0.8 --trials 20 --plot "$DOC/waveform.png"
 # 6. Reflectance map with the visible cap, terminator, entrance plane and sub-satellite point.
-if [[ -f "$TOMS" ]]; then GRID=(--grid "$TOMS"); else GRID=(--synthetic); fi
+GRID=(--grid "$TOMS")
 run albedo map "${GRID[@]}" --altitude-km 700 --elevation-deg 30 --sun-deg 60,25 --subsat-deg 20,-40 \
   --heading-deg 10 --plot "$DOC/reflectance_map.png"
 # 7. Entrance and exit irradiance against elevation (one curve per altitude) and against altitude,

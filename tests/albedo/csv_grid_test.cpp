@@ -1,4 +1,4 @@
-// Headerless CSV lat/lon grids: rows south→north, columns west→east, any size; the shared CERES
+// Headerless CSV lat/lon grids: rows south→north, columns west→east, any size; the CERES
 // files (180 × 360 at 1°, 18 × 36 at 10°) read as fractions; the two resolutions of the same year
 // have the same area-weighted global mean (the 10° map is the block average of the 1° map, so the
 // means agree to rounding of the file values); malformed files are refused with file, line, column.
@@ -17,9 +17,9 @@ namespace {
 using namespace stray::albedo::testing;
 
 TEST(CsvGrid, ReadsTheCeresFiles) {
-  const auto fine = shared_data("ceres/ceres2018_all_sky_1x1.csv");
-  const auto coarse = shared_data("ceres/ceres2018_all_sky_10x10.csv");
-  if (!std::filesystem::exists(fine) || !std::filesystem::exists(coarse)) GTEST_SKIP() << "shared CERES data absent";
+  const auto fine = reference_data("ceres/ceres2018_all_sky_1x1.csv");
+  const auto coarse = reference_data("ceres/ceres2018_all_sky_10x10.csv");
+  ASSERT_TRUE(std::filesystem::exists(fine) && std::filesystem::exists(coarse)) << "reference CERES data missing from assets/data";
   const ReflectanceGrid a = read_csv_grid(fine.string(), GridUnits::fraction);
   const ReflectanceGrid b = read_csv_grid(coarse.string(), GridUnits::fraction);
   EXPECT_EQ(a.rows(), 180u);

@@ -30,7 +30,7 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
   out << text;
 }
 
-inline std::filesystem::path shared_data(const std::string& relative) {
+inline std::filesystem::path reference_data(const std::string& relative) {
   return std::filesystem::path(STRAY_SHARED_DATA_DIR) / relative;
 }
 

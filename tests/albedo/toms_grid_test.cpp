@@ -36,8 +36,8 @@ std::size_t count_fill_fields(const std::string& text) {
 }
 
 TEST(TomsGrid, ReadsTheAnnualMeanFile) {
-  const auto path = shared_data("toms/toms2005_annual_mean_L3.txt");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  const auto path = reference_data("toms/toms2005_annual_mean_L3.txt");
+  ASSERT_TRUE(std::filesystem::exists(path)) << "reference data missing: " << path;
   std::string title;
   const ReflectanceGrid g = read_toms_grid(path.string(), &title);
   EXPECT_EQ(g.rows(), 180u);
@@ -58,8 +58,8 @@ TEST(TomsGrid, ReadsTheAnnualMeanFile) {
 // The daily file has 999 gaps (polar night, orbit gaps): they are counted, and each filled cell of
 // a row with data gets that row's zonal mean of the valid cells.
 TEST(TomsGrid, DailyFileGapsAreCountedAndFilled) {
-  const auto path = shared_data("toms/toms_2005-01-01_daily_L3.txt");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  const auto path = reference_data("toms/toms_2005-01-01_daily_L3.txt");
+  ASSERT_TRUE(std::filesystem::exists(path)) << "reference data missing: " << path;
   const ReflectanceGrid g = read_toms_grid(path.string());
   const std::size_t fills = count_fill_fields(read_text(path));
   EXPECT_GT(fills, 0u);
@@ -86,8 +86,8 @@ TEST(TomsGrid, DailyFileGapsAreCountedAndFilled) {
 
 TEST(TomsGrid, WriterReproducesTheSharedFilesByteForByte) {
   for (const char* name : {"toms/toms2005_annual_mean_L3.txt", "toms/toms_2005-01-01_daily_L3.txt"}) {
-    const auto path = shared_data(name);
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+    const auto path = reference_data(name);
+    ASSERT_TRUE(std::filesystem::exists(path)) << "reference data missing: " << path;
     std::string title;
     const ReflectanceGrid g = read_toms_grid(path.string(), &title);
     std::ostringstream out;

@@ -67,7 +67,7 @@ TEST(AlbedoCli, TextTableHasUnits) {
 TEST(AlbedoCli, SharedGridsTomsDailyGapsAndCeres) {
   const fs::path daily = fs::path(STRAY_SHARED_DATA_DIR) / "toms/toms_2005-01-01_daily_L3.txt";
   const fs::path ceres = fs::path(STRAY_SHARED_DATA_DIR) / "ceres/ceres2018_all_sky_1x1.csv";
-  if (!fs::exists(daily) || !fs::exists(ceres)) GTEST_SKIP() << "shared data absent";
+  ASSERT_TRUE(fs::exists(daily) && fs::exists(ceres)) << "reference data missing from assets/data";
   CliRun r = run("albedo --grid " + daily.string() + " --altitude-km 600 --elevation-deg 25 --subsat-deg -60,30 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
