@@ -49,6 +49,7 @@ configure_file(cmake/version.h.in "${CMAKE_BINARY_DIR}/generated/stray/version.h
 include(cmake/StrayLibrary.cmake)
 add_subdirectory(core)
 add_subdirectory(geometry)
+add_subdirectory(optics)
 add_subdirectory(raytrace)
 add_subdirectory(albedo)
 add_subdirectory(sensor)

@@ -4,7 +4,7 @@ find_package(GTest REQUIRED CONFIG)
 include(GoogleTest)
 
 set(all_tests)
-foreach(folder core geometry raytrace albedo sensor plot study app cli)
+foreach(folder core geometry optics raytrace albedo sensor plot study app cli)
   file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp")
   if(NOT srcs)
     continue()
