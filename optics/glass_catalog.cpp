@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "optics/toml_support.h"
 
 #ifndef STRAY_GLASS_CATALOG_PATH
 #error "STRAY_GLASS_CATALOG_PATH must be defined (optics/CMakeLists.txt)"
@@ -40,16 +41,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[ub.size()];
 }
 
-std::string where(const std::string& file, const toml::node& node) {
-  const auto& src = node.source();
-  return src.begin.line > 0 ? fmt::format("{}:{}", file, src.begin.line) : file;
-}
-
-std::optional<double> as_number(const toml::node& n) {
-  if (auto f = n.as_floating_point()) return f->get();
-  if (auto i = n.as_integer()) return static_cast<double>(i->get());
-  return std::nullopt;
-}
+using toml_support::as_number;
+using toml_support::where;
 
 std::array<double, 3> three_numbers(const toml::node& node, std::string_view key, const std::string& at) {
   const auto* a = node.as_array();

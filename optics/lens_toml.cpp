@@ -1,29 +1,21 @@
 #include "optics/lens_toml.h"
 
 #include <cmath>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "core/error.h"
 #include "core/units.h"
+#include "optics/text_encoding.h"
+#include "optics/toml_support.h"
 
 namespace stray::optics {
 namespace {
 
-std::string where(const std::string& file, const toml::node& node) {
-  const auto& src = node.source();
-  return src.begin.line > 0 ? fmt::format("{}:{}", file, src.begin.line) : file;
-}
-
-std::optional<double> as_number(const toml::node& n) {
-  if (auto f = n.as_floating_point()) return f->get();
-  if (auto i = n.as_integer()) return static_cast<double>(i->get());
-  return std::nullopt;
-}
+using toml_support::as_number;
+using toml_support::where;
 
 class SurfaceReader {
  public:
@@ -164,11 +156,7 @@ Prescription parse_lens_toml(const std::string& text, const std::string& file, c
 }
 
 Prescription read_lens_toml(const std::filesystem::path& file, const GlassCatalog& catalog) {
-  if (!std::filesystem::is_regular_file(file)) throw_input_error("{}: lens file not found", file.string());
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_lens_toml(text.str(), file.string(), catalog);
+  return parse_lens_toml(read_text_file(file), file.string(), catalog);
 }
 
 }  // namespace stray::optics

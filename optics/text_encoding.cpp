@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
 
 namespace stray::optics {
 namespace {
@@ -78,6 +82,15 @@ std::string decode_text(std::string_view bytes) {
       break;
   }
   return std::string(starts_with(bytes, "\xEF\xBB\xBF") ? bytes.substr(3) : bytes);
+}
+
+std::string read_text_file(const std::filesystem::path& file) {
+  if (!std::filesystem::is_regular_file(file)) throw_input_error("{}: file not found", file.string());
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in) throw_input_error("{}: cannot read the file", file.string());
+  return decode_text(bytes.str());
 }
 
 }  // namespace stray::optics

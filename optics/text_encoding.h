@@ -2,6 +2,7 @@
 // Text files as lens design programs write them: UTF-8 (with or without a BOM), or UTF-16 LE/BE
 // (OpticStudio's default since about 2016) with a BOM, or without one (recognised by its NUL bytes).
 // Everything is returned as UTF-8; an unpaired surrogate becomes U+FFFD.
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -15,5 +16,8 @@ TextEncoding detect_text_encoding(std::string_view bytes);
 
 // The bytes as UTF-8, without a BOM.
 std::string decode_text(std::string_view bytes);
+
+// A whole file, decoded; InputError when it is not a readable file.
+std::string read_text_file(const std::filesystem::path& file);
 
 }  // namespace stray::optics

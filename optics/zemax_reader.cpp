@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -301,11 +300,7 @@ Prescription parse_zemax(std::string_view bytes, const std::string& file, const 
 }
 
 Prescription read_zemax(const std::filesystem::path& file, const GlassCatalog& catalog) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw_input_error("{}: cannot open the lens file", file.string());
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return parse_zemax(bytes.str(), file.string(), catalog);
+  return Reader(file.string(), catalog).read(read_text_file(file));
 }
 
 }  // namespace stray::optics

@@ -132,6 +132,12 @@ TEST(LensFile, ChoosesTheReaderByExtension) {
   write_text(dir / "singlet.toml", kSinglet);
   EXPECT_EQ(read_lens_file(dir / "singlet.toml").surfaces.size(), 2u);
   EXPECT_EQ(read_lens_file(lens_data("doublet_thorlabs_AC254-100-A.zmx")).surfaces.size(), 3u);
+  // Saved as UTF-16LE with a BOM (as some Windows editors do), it reads the same.
+  std::string utf16 = "\xFF\xFE";
+  for (char ch : std::string(kSinglet)) utf16 += ch, utf16 += '\0';
+  write_text(dir / "utf16.toml", utf16);
+  EXPECT_EQ(read_lens_file(dir / "utf16.toml").surfaces[0].curvature_per_m,
+            read_lens_file(dir / "singlet.toml").surfaces[0].curvature_per_m);
   write_text(dir / "singlet.txt", kSinglet);
   EXPECT_THROW(read_lens_file(dir / "singlet.txt"), InputError);
   EXPECT_THROW(read_lens_file(dir / "absent.toml"), InputError);
