@@ -5,7 +5,7 @@ list(REMOVE_ITEM app_srcs "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 add_library(stray_app OBJECT ${app_srcs})
 add_library(stray::app ALIAS stray_app)
 target_include_directories(stray_app PUBLIC "${CMAKE_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/generated")
-target_link_libraries(stray_app PUBLIC stray::geometry stray::raytrace stray::albedo stray::sensor stray::plot stray::study
+target_link_libraries(stray_app PUBLIC stray::geometry stray::optics stray::raytrace stray::albedo stray::sensor stray::plot stray::study
   CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
 # MPI lives in app/mpi_context.cpp only; STRAY_HAVE_MPI also tells the tests (mpi_cli_test).
 if(STRAY_MPI)
