@@ -86,7 +86,7 @@ TEST(ZemaxReader, DoubleGaussFNumberPupilAndPickups) {
 
 TEST(ZemaxReader, Edmund49270Utf16AndItsParaxialFocusSolve) {
   const auto file = lens_data("doublet_edmund_49270_utf16.zmx");
-  const std::string bytes = read_bytes(file);
+  const std::string bytes = read_text(file);
   ASSERT_EQ(detect_text_encoding(bytes), TextEncoding::utf16le);
   const Prescription p = read_zemax(file);
   EXPECT_EQ(p.name, "49270 Achromatic Lens");
