@@ -112,6 +112,13 @@ std::string pst_convention() {
          "E_s*PST(theta_sun, psi_sun) is sun_*_irradiance_w_m2 and the sum *_irradiance_with_sun_w_m2";
 }
 
+void refuse_parent_options(const CLI::App& albedo, const char* sub) {
+  for (const CLI::Option* opt : albedo.get_options())
+    if (opt->count() > 0 && opt->get_name() != "--help")
+      throw_input_error("{}: not an option of `stray albedo {}` here (give {} options after '{}')", opt->get_name(),
+                        sub, sub, sub);
+}
+
 void log_filled_cells(const ReflectanceGrid& grid) {
   if (grid.missing_cells() > 0)
     log_info("{}: {} missing cells filled ({})", grid.source(), grid.missing_cells(), kFillRule);

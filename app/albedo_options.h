@@ -65,6 +65,10 @@ nlohmann::json grid_json(const albedo::ReflectanceGrid& g);
 // The convention of the exit/focal irradiance, printed with every PST result.
 std::string pst_convention();
 
+// Options given to `stray albedo` before the word `sub` (or only known there) would be ignored:
+// InputError naming the first one.
+void refuse_parent_options(const CLI::App& albedo, const char* sub);
+
 // `stray albedo orbit` and `stray albedo map` under `stray albedo`; each returns its subcommand
 // (the parent skips its own work when one ran).
 CLI::App* add_albedo_orbit_command(CLI::App& albedo, const GlobalOptions& global);

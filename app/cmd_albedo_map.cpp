@@ -176,10 +176,7 @@ CLI::App* add_albedo_map_command(CLI::App& albedo, const GlobalOptions& global) 
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->callback([o, &albedo, &global] {
-    for (const CLI::Option* opt : albedo.get_options())
-      if (opt->count() > 0 && opt->get_name() != "--help")
-        throw_input_error("{}: not an option of `stray albedo map` here (give map options after 'map')",
-                          opt->get_name());
+    refuse_parent_options(albedo, "map");
     run_map(*o, global);
   });
   return cmd;

@@ -129,11 +129,7 @@ CLI::App* add_albedo_orbit_command(CLI::App& albedo, const GlobalOptions& global
       ->capture_default_str();
   orbit->add_option("--out", oo->out, "Time-series CSV (default: printed on stdout)");
   orbit->callback([oo, &albedo, &global] {
-    // Options given to `stray albedo` before the word `orbit` (or only known there) would be ignored.
-    for (const CLI::Option* opt : albedo.get_options())
-      if (opt->count() > 0 && opt->get_name() != "--help")
-        throw_input_error("{}: not an option of `stray albedo orbit` here (give orbit options after 'orbit')",
-                          opt->get_name());
+    refuse_parent_options(albedo, "orbit");
     run_orbit(*oo, global);
   });
   return orbit;
