@@ -1,16 +1,19 @@
 #!/usr/bin/env bash
-# Install, build and run the whole test suite: the GoogleTest suite under ctest, then the
-# command-line contract checks of ../shared/checks for every section stray implements.
+# Install, build and run the whole test suite: the GoogleTest suite under ctest, the folder
+# dependency check, then the external command-line contract checks (when present beside the
+# checkout, as on CI) for every section stray implements.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${STRAY_BUILD_DIR:-$here/build}"
 bash "$here/scripts/setup.sh" "$build"
 ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)"
+# The folder dependency rule of the house (README "Layout").
+/usr/bin/python3 "$here/scripts/check_layout.py"
 
 contract="$here/../shared/checks/cli_contract.py"
 sections=(baffle pst albedo starmap detect run bench)
 if [ -f "$contract" ]; then
-  python3 "$contract" "$build/app/stray" "${sections[@]}"
+  /usr/bin/python3 "$contract" "$build/app/stray" "${sections[@]}"
 else
   echo "note: $contract not found; contract checks skipped"
 fi
