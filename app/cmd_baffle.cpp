@@ -9,13 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
+#include "core/error.h"
 #include "core/log.h"
 #include "core/output_file.h"
+#include "core/units.h"
 #include "geometry/baffle_builder.h"
-#include "core/error.h"
 #include "geometry/mesh_checks.h"
 #include "geometry/mesh_io.h"
-#include "core/units.h"
 
 namespace stray::app {
 namespace {

@@ -19,8 +19,8 @@
 
 #include "app/command_registry.h"
 #include "core/log.h"
-#include "geometry/baffle_builder.h"
 #include "core/units.h"
+#include "geometry/baffle_builder.h"
 #include "raytrace/adjoint_estimator.h"
 #include "raytrace/material_map.h"
 #include "raytrace/pst_problem.h"

@@ -17,14 +17,14 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
-#include "core/log.h"
-#include "study/chain.h"
-#include "study/run_setup.h"
-#include "study/scenario.h"
 #include "core/error.h"
+#include "core/log.h"
 #include "sensor/detection.h"
 #include "sensor/imaging_array.h"
 #include "sensor/pmt_budget.h"
+#include "study/chain.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
 
 namespace stray::app {
 namespace {

@@ -12,22 +12,22 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
+#include "core/error.h"
 #include "core/log.h"
 #include "core/output_file.h"
+#include "core/units.h"
+#include "geometry/focal_mask.h"
+#include "geometry/mesh_io.h"
 #include "plot/picture_files.h"
+#include "plot/presets.h"
+#include "raytrace/material_map.h"
+#include "raytrace/pst_problem.h"
+#include "raytrace/scene.h"
 #include "study/pst_output.h"
 #include "study/pst_trace.h"
 #include "study/range_parse.h"
 #include "study/run_setup.h"
 #include "study/scenario.h"
-#include "core/error.h"
-#include "geometry/focal_mask.h"
-#include "geometry/mesh_io.h"
-#include "core/units.h"
-#include "raytrace/material_map.h"
-#include "raytrace/pst_problem.h"
-#include "raytrace/scene.h"
-#include "plot/presets.h"
 
 namespace stray::app {
 namespace {

@@ -16,17 +16,17 @@
 #include <tbb/task_arena.h>
 
 #include "app/command_registry.h"
-#include "core/log.h"
-#include "core/output_file.h"
-#include "study/chain.h"
-#include "study/report_figures.h"
-#include "study/report.h"
-#include "study/run_setup.h"
-#include "study/scenario.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/log.h"
+#include "core/output_file.h"
 #include "core/work_share.h"
 #include "stray/version.h"
+#include "study/chain.h"
+#include "study/report.h"
+#include "study/report_figures.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
 
 namespace stray::app {
 namespace {

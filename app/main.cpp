@@ -17,10 +17,10 @@
 #include <oneapi/tbb/global_control.h>
 
 #include "app/command_registry.h"
-#include "core/log.h"
 #include "app/mpi_context.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/log.h"
 #include "core/work_share.h"
 #include "stray/version.h"
 

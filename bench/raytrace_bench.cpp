@@ -14,10 +14,10 @@
 #include <filesystem>
 #include <memory>
 
-#include "geometry/baffle_builder.h"
-#include "geometry/mesh_io.h"
 #include "core/random.h"
 #include "core/units.h"
+#include "geometry/baffle_builder.h"
+#include "geometry/mesh_io.h"
 #include "raytrace/collimated_source.h"
 #include "raytrace/material_map.h"
 #include "raytrace/pst_problem.h"

@@ -2,10 +2,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/baffle_builder.h"
 #include "core/error.h"
-#include "geometry/solid_of_revolution.h"
 #include "core/units.h"
+#include "geometry/baffle_builder.h"
+#include "geometry/solid_of_revolution.h"
 
 namespace stray::geometry {
 

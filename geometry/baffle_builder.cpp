@@ -10,8 +10,8 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "geometry/solid_of_revolution.h"
 #include "core/units.h"
+#include "geometry/solid_of_revolution.h"
 
 namespace stray::geometry {
 

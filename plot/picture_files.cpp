@@ -6,8 +6,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/output_file.h"
 #include "core/error.h"
+#include "core/output_file.h"
 #include "core/units.h"
 #include "plot/image_io.h"
 

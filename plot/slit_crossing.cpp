@@ -7,8 +7,8 @@
 
 #include "core/error.h"
 #include "core/units.h"
-#include "plot/mask_outline.h"
 #include "plot/maps.h"
+#include "plot/mask_outline.h"
 #include "plot/raster.h"
 #include "plot/text.h"
 #include "sensor/spot_transmission.h"

@@ -19,8 +19,8 @@
 //           instead of the lens avoids wasting shadow rays on directions outside the field.
 #include <Eigen/Core>
 
-#include "geometry/focal_mask.h"
 #include "core/random.h"
+#include "geometry/focal_mask.h"
 
 namespace stray::raytrace {
 

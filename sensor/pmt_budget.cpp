@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "geometry/focal_mask.h"
 #include "core/units.h"
+#include "geometry/focal_mask.h"
 #include "sensor/photometry.h"
 
 namespace stray::sensor {

@@ -10,9 +10,9 @@
 #include "core/log.h"
 #include "core/units.h"
 #include "raytrace/adjoint_estimator.h"
-#include "study/pst_trace.h"
 #include "raytrace/material_map.h"
 #include "raytrace/scene.h"
+#include "study/pst_trace.h"
 
 namespace stray::study {
 namespace {

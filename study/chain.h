@@ -11,9 +11,9 @@
 #include "albedo/entrance_irradiance.h"
 #include "albedo/orbit.h"
 #include "albedo/pst_table.h"
-#include "study/run_setup.h"
 #include "raytrace/pst_problem.h"
 #include "raytrace/scene.h"
+#include "study/run_setup.h"
 
 namespace stray::study {
 

@@ -7,8 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/output_file.h"
-#include "study/report_document.h"
 #include "core/units.h"
+#include "study/report_document.h"
 
 namespace stray::study {
 namespace {

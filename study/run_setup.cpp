@@ -11,10 +11,10 @@
 #include "albedo/solar_ephemeris.h"
 #include "albedo/synthetic_grid.h"
 #include "albedo/toms_grid.h"
-#include "study/range_parse.h"
 #include "core/error.h"
-#include "geometry/mesh_io.h"
 #include "core/units.h"
+#include "geometry/mesh_io.h"
+#include "study/range_parse.h"
 
 namespace stray::study {
 namespace {

@@ -12,7 +12,6 @@
 #include "albedo/entrance_irradiance.h"
 #include "albedo/orbit.h"
 #include "albedo/reflectance_grid.h"
-#include "study/scenario.h"
 #include "geometry/baffle_builder.h"
 #include "geometry/focal_mask.h"
 #include "geometry/mesh.h"
@@ -21,6 +20,7 @@
 #include "sensor/detection.h"
 #include "sensor/imaging_array.h"
 #include "sensor/pmt_budget.h"
+#include "study/scenario.h"
 
 namespace stray::study {
 

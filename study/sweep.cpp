@@ -19,10 +19,10 @@
 #include "plot/picture_files.h"
 #include "plot/presets.h"
 #include "raytrace/scene.h"
+#include "stray/version.h"
 #include "study/chain.h"
 #include "study/range_parse.h"
 #include "study/run_setup.h"
-#include "stray/version.h"
 
 namespace stray::study {
 namespace {

@@ -29,8 +29,8 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "albedo/pst_table.h"
-#include "geometry/baffle_builder.h"
 #include "core/units.h"
+#include "geometry/baffle_builder.h"
 #include "raytrace/forward_estimator.h"
 #include "raytrace/material_map.h"
 

@@ -28,13 +28,13 @@
 #include "albedo/albedo_scene.h"
 #include "albedo/earth_source.h"
 #include "albedo/entrance_irradiance.h"
-#include "study/run_setup.h"
-#include "study/scenario.h"
 #include "cli/cli_run.h"
 #include "cli/test_obj.h"
 #include "core/units.h"
 #include "raytrace/material_map.h"
 #include "raytrace/scene.h"
+#include "study/run_setup.h"
+#include "study/scenario.h"
 
 namespace {
 using stray::test::CliRun;

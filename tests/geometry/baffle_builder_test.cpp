@@ -12,11 +12,11 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/baffle_builder.h"
 #include "core/error.h"
+#include "core/units.h"
+#include "geometry/baffle_builder.h"
 #include "geometry/mesh_checks.h"
 #include "geometry/mesh_raycast.h"
-#include "core/units.h"
 
 namespace stray::geometry {
 namespace {

@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/baffle_builder.h"
 #include "core/error.h"
+#include "geometry/baffle_builder.h"
 #include "geometry/mesh_checks.h"
 #include "geometry/mesh_io.h"
 #include "geometry/test_files.h"

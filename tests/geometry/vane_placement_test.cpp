@@ -15,10 +15,10 @@
 
 #include <gtest/gtest.h>
 
-#include "geometry/baffle_builder.h"
-#include "geometry/mesh_raycast.h"
 #include "core/random.h"
 #include "core/units.h"
+#include "geometry/baffle_builder.h"
+#include "geometry/mesh_raycast.h"
 
 namespace stray::geometry {
 namespace {

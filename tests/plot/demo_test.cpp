@@ -13,8 +13,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "geometry/focal_mask.h"
 #include "core/units.h"
+#include "geometry/focal_mask.h"
 #include "plot/image_io.h"
 #include "plot/maps.h"
 #include "plot/presets.h"

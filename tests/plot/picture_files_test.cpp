@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "plot/picture_files.h"
 #include "core/error.h"
 #include "core/units.h"
+#include "plot/picture_files.h"
 
 namespace stray::plot {
 namespace {

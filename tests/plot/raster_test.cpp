@@ -12,9 +12,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
-#include "geometry/focal_mask.h"
 #include "core/random.h"
 #include "core/units.h"
+#include "geometry/focal_mask.h"
 #include "plot/maps.h"
 #include "plot/mask_outline.h"
 #include "plot/raster.h"

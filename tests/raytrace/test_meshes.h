@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "geometry/mesh.h"
 #include "core/units.h"
+#include "geometry/mesh.h"
 
 namespace stray::raytrace::test {
 
