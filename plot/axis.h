@@ -1,6 +1,6 @@
 #pragma once
 // Plot axes: linear or log10 scales, "nice" tick positions and their labels, and the map from
-// data values to pixels. Pure arithmetic, no drawing (tested on its own in plot_axis_test).
+// data values to pixels. Pure arithmetic, no drawing (tested on its own in tests/plot/axis_test).
 //  - linear: major ticks on a 1-2-5 × 10^k step giving about `target` intervals; labels share
 //    one power of ten (label_exponent) when the values are very large or small;
 //  - log10: major ticks on exact decades 10^k (every n-th decade on very wide ranges), minor
@@ -16,7 +16,7 @@ enum class AxisScale { linear, log10 };
 struct Tick {
   double value = 0;
   bool major = true;
-  std::string label;  // empty: no label (minor ticks); may use plot_text markup ("10^{-7}")
+  std::string label;  // empty: no label (minor ticks); may use plot/text.h markup ("10^{-7}")
 };
 
 struct TickSet {

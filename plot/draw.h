@@ -1,6 +1,6 @@
 #pragma once
 // Drawing primitives for plots, in pixel coordinates (doubles, drawn anti-aliased with sub-pixel
-// precision): clipped and dashed polylines, markers. Used by plot_figure; no axes here.
+// precision): clipped and dashed polylines, markers. Used by plot/figure; no axes here.
 #include <vector>
 
 #include <opencv2/core.hpp>

@@ -3,7 +3,7 @@
 // with line/marker series (optional symmetric or asymmetric error bars), vertical/horizontal
 // marker lines with labels, overlay polylines and points in data coordinates, an optional image
 // layer with a colour bar and a scale bar, axis labels with units, a title and a legend.
-// Render gives a CV_8UC3 BGR image; write it with plot_io.h (the app wraps it atomically).
+// Render gives a CV_8UC3 BGR image; write it with plot/image_io.h (plot/picture_files.h writes it atomically).
 //
 //   Figure fig("PST of the vaned baffle");
 //   Axes& ax = fig.axes();

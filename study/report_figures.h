@@ -1,7 +1,7 @@
 #pragma once
 // `stray run`, the pictures: the PST curves, the albedo spectrum, exit irradiance against altitude
 // and against mounting elevation with the requirement line, the orbit time series and the
-// detection margin — drawn with the sensor/ plot helpers, rendered in memory (PNG bytes), so the
+// detection margin — drawn with the plot/ helpers, rendered in memory (PNG bytes), so the
 // report can both write them and embed them.
 #include <string>
 #include <vector>

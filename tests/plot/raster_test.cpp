@@ -1,4 +1,4 @@
-// Calibrated focal-plane rasters and their false-colour maps (plot/raster.h, plot_maps.h).
+// Calibrated focal-plane rasters and their false-colour maps (plot/raster.h, plot/maps.h).
 // Expected physics: a raster holds irradiance E (W/m²) per pixel, so its power is Σ E·A_pixel.
 //  - a Gaussian spot of total power P rasterised with exact per-pixel integrals (differences of the
 //    normal CDF) gives Σ E·A = P to float rounding when the spot lies well inside the raster
