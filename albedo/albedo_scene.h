@@ -1,10 +1,10 @@
 #pragma once
 // The geometry of one albedo case: Earth sphere, satellite position, Sun direction and sensor
-// boresight in one frame F (MODEL.md §2), plus the rotation that places the Earth-fixed
+// boresight in one frame F (docs/model.md §2), plus the rotation that places the Earth-fixed
 // reflectance map in that frame.
 //
 // Two ways to build it:
-//  - orbit_frame_scene(): the orbit frame of MODEL.md §2 (X to the sub-satellite point, Z in the
+//  - orbit_frame_scene(): the orbit frame of docs/model.md §2 (X to the sub-satellite point, Z in the
 //    plane of the boresight); G = (R+H)·X̂, boresight n1 = (−cos Φ0, 0, sin Φ0) with Φ0 = 90° + φ,
 //    Sun at (θ_sun, Φ_sun) with ŝ = (cos Φ cos θ, cos Φ sin θ, sin Φ). The map is placed by the
 //    sub-satellite point and either the heading of Ẑ there (azimuth from north towards east) or
@@ -23,7 +23,7 @@
 
 namespace stray::albedo {
 
-inline constexpr double kEarthRadiusM = 6378.3e3;       // MODEL.md §2
+inline constexpr double kEarthRadiusM = 6378.3e3;       // docs/model.md §2
 inline constexpr double kSolarConstantW_m2 = 1366.9;    // E_0
 inline constexpr double kBandFraction = 0.65;           // f_band, 0.46–1.05 µm
 inline constexpr double kBlackBodyRatio = 1.07;         // κ

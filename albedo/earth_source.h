@@ -1,5 +1,5 @@
 #pragma once
-// The direct ray-traced Earth (MODEL.md §2, "Per off-axis angle and through the baffle"): the
+// The direct ray-traced Earth (docs/model.md §2, "Per off-axis angle and through the baffle"): the
 // sunlit, visible Earth cells of the albedo integral (albedo/entrance_irradiance.h) as an extended
 // source of collimated beams, traced through the meshed baffle to the receiver in one forward run.
 //

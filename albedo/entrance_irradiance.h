@@ -1,5 +1,5 @@
 #pragma once
-// The Earth-albedo irradiance at the baffle entrance (MODEL.md §2):
+// The Earth-albedo irradiance at the baffle entrance (docs/model.md §2):
 //
 //   E_G = Σ_cells L cos θ_a cos θ_e dA / r_s²,   E_n = Σ_cells L cos θ_e dA / r_s²,
 //   L = ρ E_s max(0, n_e·ŝ) / π,

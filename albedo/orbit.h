@@ -10,7 +10,7 @@
 // Attitude:
 //  - orbital: fixed in the local orbital frame (up r̂, velocity v̂, orbit normal ĥ = r̂ × v̂):
 //    b = cos φ (cos A v̂ + sin A ĥ) + sin φ r̂ (φ elevation above the local horizontal, A azimuth
-//    from the velocity towards the orbit normal); φ, A = 0 is the orbit frame of MODEL.md §2 with
+//    from the velocity towards the orbit normal); φ, A = 0 is the orbit frame of docs/model.md §2 with
 //    Z along the velocity.
 //  - spin: spin axis towards the Sun, boresight at the cone angle β from it, sweeping the circle
 //    b(χ) = cos β ŝ + sin β (cos χ p̂ + sin χ q̂) (p̂ the celestial-north direction projected

@@ -1,5 +1,5 @@
 #pragma once
-// The PST interpolation table (not raytrace::PstCurve, the traced result): a PST curve as written by `stray pst --out pst.csv` (CLI.md): a header line starting
+// The PST interpolation table (not raytrace::PstCurve, the traced result): a PST curve as written by `stray pst --out pst.csv` (docs/cli.md): a header line starting
 // "theta_deg,psi_deg,pst,pst_err" (further columns ignored) and one line per (θ, ψ) sample.
 //
 // Interpolation: within one ψ, log-linear in θ between neighbouring samples

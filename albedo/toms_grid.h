@@ -1,5 +1,5 @@
 #pragma once
-// TOMS level-3 gridded text files (MODEL.md §3), read and written exactly in this layout:
+// TOMS level-3 gridded text files (docs/model.md §3), read and written exactly in this layout:
 //
 //   line 1   free title (date, instrument, quantity)
 //   line 2   " Longitudes:  288 bins centered on 179.375 W to 179.375 E  (1.25 degree steps)  "

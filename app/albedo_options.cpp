@@ -32,7 +32,7 @@ albedo::ReflectanceGrid load_reflectance_grid(const std::string& grid_file, cons
 
 void add_common_options(CLI::App* cmd, CommonOptions& o) {
   auto* g = cmd->add_option("--grid", o.grid,
-                            "Reflectance map: TOMS level-3 text (MODEL.md §3) or a headerless CSV, rows "
+                            "Reflectance map: TOMS level-3 text (docs/model.md §3) or a headerless CSV, rows "
                             "south→north, columns west→east");
   o.uniform_opt = cmd->add_option("--uniform", o.uniform, "Constant reflectance 0..1")->check(CLI::Range(0.0, 1.0));
   auto* s = cmd->add_flag("--synthetic", o.synthetic,
@@ -106,7 +106,7 @@ json grid_json(const ReflectanceGrid& g) {
 
 std::string pst_convention() {
   return "exit/focal irradiance = sum over (theta, psi) bins of E_n * PST at the bin centre, with E_n the "
-         "normal irradiance (no cos theta_a; MODEL.md §2) and PST per unit irradiance normal to the source; "
+         "normal irradiance (no cos theta_a; docs/model.md §2) and PST per unit irradiance normal to the source; "
          "PST log-linear in theta, linear in psi, held constant outside its theta range; errors 1 sigma from "
          "the PST errors, taken independent. exit/focal_irradiance_w_m2 is the Earth only; the Sun's direct share "
          "E_s*PST(theta_sun, psi_sun) is sun_*_irradiance_w_m2 and the sum *_irradiance_with_sun_w_m2";

@@ -1,4 +1,4 @@
-// stray albedo: Earth-albedo irradiance at the baffle entrance (MODEL.md §2, CLI.md), its off-axis
+// stray albedo: Earth-albedo irradiance at the baffle entrance (docs/model.md §2, docs/cli.md), its off-axis
 // spectrum, its convolution with a PST curve; `stray albedo orbit` (app/cmd_albedo_orbit.cpp), the
 // same along one orbit, and `stray albedo map` (app/cmd_albedo_map.cpp) are registered from here.
 #include <algorithm>
@@ -42,7 +42,7 @@ struct AlbedoOptions {
   double heading_deg = 0.0;
   std::string spectrum;
   std::string plot;
-  double requirement_w_m2 = 1e-7;  // MODEL.md §2: the paper's exit-irradiance requirement
+  double requirement_w_m2 = 1e-7;  // docs/model.md §2: the paper's exit-irradiance requirement
 };
 
 Eigen::Vector3d vector3(const std::vector<double>& v, const char* flag, bool unit) {
@@ -79,7 +79,7 @@ json case_json(const AlbedoCase& c) {
     j[fmt::format("{}_err_w_m2", key)] = v->error_w_m2;
   };
   if (c.exit || c.focal) {
-    // CLI.md: both keys with --pst; a receiver without a PST curve is null.
+    // docs/cli.md: both keys with --pst; a receiver without a PST curve is null.
     j["exit_irradiance_w_m2"] = nullptr;
     j["focal_irradiance_w_m2"] = nullptr;
     put("exit_irradiance", c.exit);
@@ -173,7 +173,7 @@ void run_albedo(const AlbedoOptions& o, const GlobalOptions& global) {
               {"radius_km", o.common.radius_km},
               {"solar_w_m2", o.common.solar_w_m2},
               {"seed", global.seed},
-              {"frame", orbit_form ? "orbit frame (MODEL.md §2)" : "Earth-fixed (vector form)"}};
+              {"frame", orbit_form ? "orbit frame (docs/model.md §2)" : "Earth-fixed (vector form)"}};
     if (orbit_form) j["sun_deg"] = o.sun_deg;
     if (in.exit_pst || in.focal_pst) j["pst_convention"] = pst_convention();
     if (!o.spectrum.empty()) j["spectrum_file"] = o.spectrum;
@@ -208,7 +208,7 @@ void run_albedo(const AlbedoOptions& o, const GlobalOptions& global) {
 void add_albedo_command(CLI::App& parent, const GlobalOptions& global) {
   auto* cmd = parent.add_subcommand(
       "albedo",
-      "Earth-albedo irradiance at the baffle entrance (MODEL.md §2): E_G over the sunlit, visible cells in "
+      "Earth-albedo irradiance at the baffle entrance (docs/model.md §2): E_G over the sunlit, visible cells in "
       "front of the entrance, its off-axis spectrum, and through a PST curve.\n"
       "  stray albedo (--grid FILE | --uniform RHO | --synthetic)\n"
       "               (--altitude-km H --elevation-deg PHI [--sun-deg THETA,PHI]) |\n"

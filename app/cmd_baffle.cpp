@@ -1,4 +1,4 @@
-// stray baffle generate | inspect (CLI.md "stray baffle").
+// stray baffle generate | inspect (docs/cli.md "stray baffle").
 #include <cmath>
 #include <filesystem>
 #include <memory>

@@ -1,5 +1,5 @@
 // stray detect: the detection verdict of the design star against a stray-light irradiance
-// (MODEL.md §4 "Detection against stray light"), for the photomultiplier starmapper or an
+// (docs/model.md §4 "Detection against stray light"), for the photomultiplier starmapper or an
 // imaging star tracker. With --scenario the detector (type, keys, threshold) is the scenario's and
 // the irradiance is the scenario's worst focal-plane stray irradiance: the chain of `stray run`
 // (study/chain.h: PST curves → Earth albedo + Sun at the focal plane over every albedo case →

@@ -1,4 +1,4 @@
-// stray pst: point source transmittance of a meshed baffle (CLI.md "stray pst", MODEL.md §1).
+// stray pst: point source transmittance of a meshed baffle (docs/cli.md "stray pst", docs/model.md §1).
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -36,7 +36,7 @@ namespace {
 constexpr double kDefaultApertureRadiusMm = 28.0;  // the 56 mm clear aperture of the design case
 constexpr double kDefaultFocalLengthMm = 100.0;    // our choice; the design paper gives none
 constexpr double kFieldXDeg = 3.0, kFieldYDeg = 6.0;  // field rectangle (--mask none): 3° scan × 6° along the slits
-constexpr double kSlitLengthDeg = 6.0, kSlitSpacingDeg = 3.0, kSlitSolidAngleDeg2 = 0.54;  // MODEL.md §4
+constexpr double kSlitLengthDeg = 6.0, kSlitSpacingDeg = 3.0, kSlitSolidAngleDeg2 = 0.54;  // docs/model.md §4
 
 struct PstOptionsCli {
   std::string baffle, scenario, angles, out, plot, units = "mm";
@@ -291,7 +291,7 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
 void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
   auto* cmd = parent.add_subcommand(
       "pst",
-      "Point source transmittance PST(θ, ψ) = E_out/E_in of a meshed baffle (MODEL.md §1), Monte Carlo (forward or adjoint)\n"
+      "Point source transmittance PST(θ, ψ) = E_out/E_in of a meshed baffle (docs/model.md §1), Monte Carlo (forward or adjoint)\n"
       "with 1σ errors, direct and scattered parts, breakdown by scatter order and by the part of the last scatter.\n"
       "Sensor frame: boresight +z out of the entrance; exit aperture (optics clear aperture) = disk of radius\n"
       "--aperture-radius-mm in z = 0; baffle over 0 ≤ z ≤ L; ideal lens in z = 0, focal plane z = −f.\n"

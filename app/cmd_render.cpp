@@ -1,6 +1,6 @@
 // stray render: draw a calibrated focal-plane map (32-bit float TIFF in W/m² + its JSON sidecar,
 // as written by write_focal_map) as a false-colour PNG: log colour scale with unit and range,
-// scale bar in mm and degrees, optional N-slit outline (design case of MODEL.md §4 by default).
+// scale bar in mm and degrees, optional N-slit outline (design case of docs/model.md §4 by default).
 // `--pst-map`: ray-trace the focal-plane map of a collimated source at (θ, ψ) through a baffle
 // (raytrace/focal_map.h; E_in = 1 W/m², so each pixel is a local PST) and write it with
 // write_focal_map: map.png + map.tiff + map.json, the N-slit outline of `stray pst --mask nslit`.

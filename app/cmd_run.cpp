@@ -1,4 +1,4 @@
-// stray run: the whole chain of a scenario (CLI.md "stray run"): baffle → PST (exit and focal) →
+// stray run: the whole chain of a scenario (docs/cli.md "stray run"): baffle → PST (exit and focal) →
 // albedo cases → exit/focal irradiance and the Sun → orbit → detection → figures → report.
 // Outputs go to DIR.tmp and the folder is renamed onto DIR at the end (core/output_file.h
 // replace_folder_atomically), so an interrupted or failed run leaves the previous report intact;

@@ -1,4 +1,4 @@
-// stray starmap snr|scan|slit|filter: the spinning-satellite starmapper of MODEL.md §4.
+// stray starmap snr|scan|slit|filter: the spinning-satellite starmapper of docs/model.md §4.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -66,7 +66,7 @@ void run_snr(const SnrOptions& o) {
     std::cout << j.dump(2) << "\n";
     return;
   }
-  fmt::print("Starmapper photomultiplier budget (MODEL.md 4), star of magnitude {:.2f}\n", in.star_magnitude);
+  fmt::print("Starmapper photomultiplier budget (docs/model.md 4), star of magnitude {:.2f}\n", in.star_magnitude);
   fmt::print("  star irradiance        {:.4e} W/m2\n", b.star_irradiance_w_m2);
   fmt::print("  conversion b*K*Fs*rho  {:.4e} A/W\n", b.amperes_per_watt);
   fmt::print("  signal current I       {:.4e} A\n", b.signal_a);
@@ -201,7 +201,7 @@ void run_filter(const FilterOptions& o) {
 }
 
 void add_starmap_command(CLI::App& parent, const GlobalOptions& global) {
-  auto* cmd = parent.add_subcommand("starmap", "Spinning starmapper: S/N budget, catalogue band scan, N-slit simulation, eye-matched filter (MODEL.md 4)");
+  auto* cmd = parent.add_subcommand("starmap", "Spinning starmapper: S/N budget, catalogue band scan, N-slit simulation, eye-matched filter (docs/model.md 4)");
   cmd->require_subcommand(1);
 
   auto snr = std::make_shared<SnrOptions>();

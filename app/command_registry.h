@@ -13,7 +13,7 @@
 
 namespace stray::app {
 
-// Flags shared by every subcommand (CLI.md "Common rules").
+// Flags shared by every subcommand (docs/cli.md "Common rules").
 struct GlobalOptions {
   int threads = 0;             // 0: all cores
   unsigned long long seed = 1;  // fixed default, printed in every output

@@ -1,5 +1,5 @@
 // stray: the command line. Every subcommand lives in app/cmd_<name>.cpp and registers itself.
-// Exit status (CLI.md): 0 success, 2 bad input or usage, 1 internal error; 130 / 143 when stopped
+// Exit status (docs/cli.md): 0 success, 2 bad input or usage, 1 internal error; 130 / 143 when stopped
 // by SIGINT / SIGTERM (128 + signal; a second signal ends the process at once).
 // Under mpirun (app/mpi_context.h) every rank parses the same command line and runs the same
 // command; the estimators share their path blocks out (core/work_share.h); only rank 0 prints

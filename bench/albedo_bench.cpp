@@ -1,4 +1,4 @@
-// Google Benchmark of the entrance-irradiance integral: one reference case (MODEL.md §2,
+// Google Benchmark of the entrance-irradiance integral: one reference case (docs/model.md §2,
 // H = 500 km, φ = 22.5°, Sun at (0°, 20°)) at the default 0.2° step, with a constant map, with a
 // 180 × 288 map lookup, and with the (θ, ψ) spectrum needed for a PST convolution.
 #include <benchmark/benchmark.h>

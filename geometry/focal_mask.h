@@ -1,9 +1,9 @@
 #pragma once
 // Focal-plane mask shapes: the region of the focal plane z = -f whose light reaches the detector.
 // Coordinates (x, y) in metres on the focal plane, origin on the boresight image point; the
-// ideal lens maps a ray of direction d to x = f·d_x/(-d_z), y = f·d_y/(-d_z) (MODEL.md §1).
+// ideal lens maps a ray of direction d to x = f·d_x/(-d_z), y = f·d_y/(-d_z) (docs/model.md §1).
 //
-// The N-slit (MODEL.md §4): two straight slits of angular length η parallel to the spin axis
+// The N-slit (docs/model.md §4): two straight slits of angular length η parallel to the spin axis
 // (the y axis here), a apart in the scan direction (x), joined by a diagonal from the bottom of
 // the first (x < 0) to the top of the second, at angle ξ to them with tan ξ = a/η. Each slit has
 // angular width w measured across it. Straight slits are the rectangles |x ∓ f·tan(a/2)| ≤ f·w/2,
@@ -11,7 +11,7 @@
 // the two slits' centre-line ends, clipped to the gap between the straight slits, so the three
 // pieces never overlap and the transmitting area is exact:
 //     area = 2·(f w)·L + (s − f w)·(f w)/sin ξ,   L = 2 f tan(η/2), s = 2 f tan(a/2)
-// which equals MODEL.md's B·f² = f² w (2η + √(η²+a²)) to first order in w and the angles.
+// which equals docs/model.md's B·f² = f² w (2η + √(η²+a²)) to first order in w and the angles.
 #include <array>
 #include <string>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Two-bounce ghosts (MODEL.md §5): light reflected (Fresnel) back at surface j, then forward again at
+// Two-bounce ghosts (docs/model.md §5): light reflected (Fresnel) back at surface j, then forward again at
 // surface i < j, reaches the image side with a different focus. N surfaces make N(N−1)/2 pairs; the
 // image plane (the detector) can be taken as one more reflecting surface, adding N pairs.
 // Paraxial, collimated on-axis input, the signed-index convention of paraxial.h. A plane-parallel

@@ -1,5 +1,5 @@
 #pragma once
-// Lens files in TOML (CLI.md "Lens files (TOML)"):
+// Lens files in TOML (docs/cli.md "Lens files (TOML)"):
 //   name = "..."             optional
 //   wavelength_nm = 550      optional, default 550
 //   [[surface]]              in order from the object side; the object is at infinity

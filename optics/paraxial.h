@@ -1,5 +1,5 @@
 #pragma once
-// Paraxial (y–nu) analysis of a prescription, object at infinity (MODEL.md §5):
+// Paraxial (y–nu) analysis of a prescription, object at infinity (docs/model.md §5):
 //   n'u' = n u − y c (n' − n),   y_next = y + t u'.
 // Reflection is refraction into n' = −n (indices are signed: negative while the light runs
 // towards −z, and thicknesses are negative there too, so z always grows with t).

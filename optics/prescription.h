@@ -1,5 +1,5 @@
 #pragma once
-// A lens prescription (MODEL.md §5 "A lens prescription"): surfaces in order from the object side,
+// A lens prescription (docs/model.md §5 "A lens prescription"): surfaces in order from the object side,
 // the object at infinity, the last surface's thickness running to the image plane. SI inside.
 //   Sag: z(r) = c r² / (1 + √(1 − (1 + k) c² r²)) + Σ_i a_i r^(2i+2)   (the a_i of an even asphere).
 // After a mirror the light runs towards −z: thicknesses are negative (the Zemax convention).

@@ -1,7 +1,7 @@
 #pragma once
 // A reference real-ray trace through a prescription: exact intersections with conic surfaces (a
 // quadratic on the branch through the vertex) and even aspheres (Newton from the conic hit), Snell's
-// law in vector form (MODEL.md §5), mirror reflection, total internal reflection detected, rays
+// law in vector form (docs/model.md §5), mirror reflection, total internal reflection detected, rays
 // beyond a surface's semi-diameter stopped. Object at infinity; rays aimed at the paraxial entrance
 // pupil (no real-ray aiming). The ray tracer of the stray-light runs lives in raytrace/; this one
 // gives the spot size the CLI reports (`spot_rms_um`) and a check of the paraxial results.

@@ -33,7 +33,7 @@ struct FocalMapStyle {
 Figure focal_map_figure(const FocalRaster& raster, const FocalMapStyle& style);
 
 // Latitude/longitude raster: row 0 is the southernmost row, columns run west → east (the TOMS
-// order of MODEL.md §3); cells are equal steps over [lat_min, lat_max] × [lon_min, lon_max].
+// order of docs/model.md §3); cells are equal steps over [lat_min, lat_max] × [lon_min, lon_max].
 struct EquirectMap {
   cv::Mat1f values;
   double lat_min_deg = -90, lat_max_deg = 90, lon_min_deg = -180, lon_max_deg = 180;

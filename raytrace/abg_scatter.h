@@ -1,5 +1,5 @@
 #pragma once
-// Harvey-Shack ABg scatter (MODEL.md §1) with an optional Lambertian floor:
+// Harvey-Shack ABg scatter (docs/model.md §1) with an optional Lambertian floor:
 //     f(wi, wo) = A / (B + |β − β0|^g) + ρ_L/π          [1/sr]
 // β = (wo_x, wo_y) and β0 = (−wi_x, −wi_y) are the direction cosines of the scattered and the
 // specular direction on the surface plane (local frame, raytrace/scatter_frame.h), |β| ≤ 1.

@@ -1,5 +1,5 @@
 #pragma once
-// A collimated source (a star, MODEL.md §1) from direction s at off-axis angle θ from the
+// A collimated source (a star, docs/model.md §1) from direction s at off-axis angle θ from the
 // boresight +z and azimuth ψ about it: s = (sin θ cos ψ, sin θ sin ψ, cos θ); light travels along
 // −s. Rays start uniformly on a disk normal to the beam, upstream of everything, that covers the
 // projection of every given point (the mesh vertices, and the exit-aperture disk): each ray

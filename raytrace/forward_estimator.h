@@ -1,5 +1,5 @@
 #pragma once
-// Forward Monte Carlo PST (MODEL.md §1): paths start on the collimated source disk
+// Forward Monte Carlo PST (docs/model.md §1): paths start on the collimated source disk
 // (raytrace/collimated_source.h), weight 1 each, and are traced through the scene:
 //  - a segment crossing the receiver's aperture disk ends the path there; it scores in full when
 //    it is order 0 (direct), when the previous vertex was specular, or always in analog mode;

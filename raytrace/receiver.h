@@ -1,5 +1,5 @@
 #pragma once
-// The receivers of MODEL.md §1, both in the exit plane z = 0 of the sensor frame (boresight +z,
+// The receivers of docs/model.md §1, both in the exit plane z = 0 of the sensor frame (boresight +z,
 // light travelling towards −z, baffle over 0 ≤ z ≤ L):
 //  - exit:  the exit-aperture disk of radius R as a virtual surface; E_out is the mean irradiance
 //           over its area πR².

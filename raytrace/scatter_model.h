@@ -1,5 +1,5 @@
 #pragma once
-// A surface's scatter model, one of MODEL.md §1: absorber | mirror:R | lambertian:ρ |
+// A surface's scatter model, one of docs/model.md §1: absorber | mirror:R | lambertian:ρ |
 // abg:A,B,g[,ρ_L]. A closed set held in a std::variant (no virtual call per ray); every call
 // dispatches to the model in raytrace/simple_scatter.h or raytrace/abg_scatter.h.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The simple surface scatter models of MODEL.md §1: absorber, mirror (specular R) and Lambertian
+// The simple surface scatter models of docs/model.md §1: absorber, mirror (specular R) and Lambertian
 // (BRDF ρ/π). Local frame as in raytrace/scatter_frame.h (z = normal on the incident side).
 // Each model: eval (BRDF, 1/sr), sample (direction + weight f·cos/pdf), pdf (1/sr), albedo
 // (directional-hemispherical reflectance for incidence wi).

@@ -1,5 +1,5 @@
 #pragma once
-// Stars per revolution over a year (MODEL.md §4): the spin axis points at the Sun, the optical
+// Stars per revolution over a year (docs/model.md §4): the spin axis points at the Sun, the optical
 // axis is at Φ = 90° to it, so each revolution sweeps the band |asin(ŝ·d)| ≤ η/2 around the great
 // circle perpendicular to the Sun direction ŝ. The Sun moves along the ecliptic (obliquity
 // ε = 23.4393°): ŝ = (cos λ, sin λ cos ε, sin λ sin ε) in equatorial coordinates, λ sampled in

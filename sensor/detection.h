@@ -1,5 +1,5 @@
 #pragma once
-// Detection verdict against stray light (MODEL.md §4): focal stray irradiance → stray power
+// Detection verdict against stray light (docs/model.md §4): focal stray irradiance → stray power
 // through the slit's transmitting area → cathode current → S/N of the design star against a
 // configurable threshold; limiting magnitude; high-voltage cut flag.
 //

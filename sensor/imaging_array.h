@@ -1,5 +1,5 @@
 #pragma once
-// Imaging star tracker (pixel array), the second detector model of MODEL.md §4.
+// Imaging star tracker (pixel array), the second detector model of docs/model.md §4.
 //
 //   star electrons   S = (πD²/4) · β · I_m · t · QE · λ_eff/(h c)      (I_m as for the PMT)
 //   stray electrons  b = E_focal · p² · β · t · QE · λ_eff/(h c)      per pixel per exposure

@@ -1,5 +1,5 @@
 #pragma once
-// Photometry of stars for the starmapper (MODEL.md §4): magnitudes ↔ irradiance, black-body
+// Photometry of stars for the starmapper (docs/model.md §4): magnitudes ↔ irradiance, black-body
 // stellar spectra by spectral class, the CIE photopic V(λ), a typical photocathode response, the
 // effective luminous factor F_s, the eye-matched filter and the colour ratio α.
 //
@@ -62,7 +62,7 @@ Spectrum s20_photocathode();     // relative radiant sensitivity, peak 1
 // optics or photocathode does not respond.
 Spectrum eye_matched_filter(const Spectrum& eye, const Spectrum& optics, const Spectrum& photocathode);
 
-// α = [∫W_j R_s / ∫W_i R_s] · [∫W_i R_e / ∫W_j R_e]  (MODEL.md §4).
+// α = [∫W_j R_s / ∫W_i R_s] · [∫W_i R_e / ∫W_j R_e]  (docs/model.md §4).
 double colour_ratio(const Spectrum& star_i, const Spectrum& star_j, const Spectrum& system, const Spectrum& eye);
 
 // F_s = ∫W V dλ / ∫W dλ over [lo, hi]: luminous fraction of a star's power in that band.

@@ -31,7 +31,7 @@ const std::vector<Key<StarmapperInputs>>& starmapper_keys() {
       {"background_stars_per_deg2", "1/deg2", "sky background in tenth-magnitude stars per square degree", &S::background_stars_per_sr, 1 / kDeg2, 0, true, big},
       {"slit_solid_angle_deg2", "deg2", "B, sky solid angle of the slit's transmitting area", &S::slit_solid_angle_sr, kDeg2},
       {"dark_current_a", "A", "cathode dark current I_t", &S::dark_current_a, 1, 0, true, big},
-      {"excess_noise_factor", "1", "photomultiplier excess-noise factor (1: MODEL.md formula)", &S::excess_noise_factor, 1, 1, true, big},
+      {"excess_noise_factor", "1", "photomultiplier excess-noise factor (1: docs/model.md formula)", &S::excess_noise_factor, 1, 1, true, big},
       {"band_width_deg", "deg", "eta, scan band width = slit length", &S::band_width_rad, kDegToRad, 0, false, 60},
       {"slit_spacing_deg", "deg", "a, spacing of the straight slits", &S::slit_spacing_rad, kDegToRad, 0, false, 60},
       {"focal_length_mm", "mm", "focal length (project choice: f/1.8)", &S::focal_length_m, 1e-3},
@@ -47,7 +47,7 @@ void set_starmapper_assignment(StarmapperInputs& in, const std::string& a) {
 }
 
 std::string starmapper_keys_help() {
-  return "Keys for --set KEY=VALUE [unit] (defaults: design case of MODEL.md 4):\n" +
+  return "Keys for --set KEY=VALUE [unit] (defaults: design case of docs/model.md 4):\n" +
          keys_help(starmapper_keys(), StarmapperInputs{});
 }
 

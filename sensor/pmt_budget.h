@@ -1,5 +1,5 @@
 #pragma once
-// Photomultiplier signal and noise budget of the starmapper (MODEL.md §4).
+// Photomultiplier signal and noise budget of the starmapper (docs/model.md §4).
 //
 //   I = (π D²/4) · β · I_m · K · F_s · ρ_k                  star signal current
 //   I_bg = same conversion of n_bg · B · I_10               sky: 200 tenth-magnitude stars / deg²
@@ -9,11 +9,11 @@
 //
 // Stray conversion: P_stray is the focal-plane irradiance (from a lossless ideal-lens trace) times
 // the slit's transmitting area, i.e. power that entered the aperture; it meets the same optical
-// efficiency β (transmission, filter) and, per MODEL.md, the same luminous conversion K·F_s·ρ_k as
+// efficiency β (transmission, filter) and, per docs/model.md, the same luminous conversion K·F_s·ρ_k as
 // the star's power (πD²/4)·I_m.
 //
 // Inputs are a key table (Mitsuba style): every key has a unit, a default (the design case of
-// MODEL.md §4 plus the project's stated choices for focal length and spin rate) and a one-line
+// docs/model.md §4 plus the project's stated choices for focal length and spin rate) and a one-line
 // description, and can be set by name (`--set KEY=VALUE`).
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Simulation of a star crossing the N-slit (MODEL.md §4): the spot moves along its small circle
+// Simulation of a star crossing the N-slit (docs/model.md §4): the spot moves along its small circle
 // of band latitude R at spin rate ω, the mask transmits part of it (SpotTransmission), the
 // photomultiplier turns it into a current sampled every 1/fs; photoelectron shot noise (Poisson,
 // Gaussian above 30 e per sample, variance × the excess-noise factor) is added to the star, sky
@@ -48,7 +48,7 @@ struct SlitMeasurement {
   double t1_s = 0.0, t2_s = 0.0;
   double omega_rad_s = 0.0;
   double latitude_first_order_rad = 0.0;
-  double latitude_exact_rad = 0.0;       // MODEL.md tan R formula
+  double latitude_exact_rad = 0.0;       // docs/model.md tan R formula
   double latitude_mask_inverse_rad = 0.0;
   double threshold_fraction_used[3] = {0, 0, 0};  // level / peak of each pulse
 };

@@ -1,5 +1,5 @@
 #pragma once
-// The spinning-satellite starmapper (MODEL.md §4): scan-band geometry, N-slit crossing times of a
+// The spinning-satellite starmapper (docs/model.md §4): scan-band geometry, N-slit crossing times of a
 // star (forward model, exact spherical geometry) and the recovery of spin rate, longitude
 // difference and band latitude from the three pulse times.
 //
@@ -18,7 +18,7 @@ double band_solid_angle_sr(double band_width_rad, double axis_angle_rad);
 // Expected stars per revolution n = m·A/(4π) for m stars on the whole sky.
 double expected_stars_per_revolution(double stars_on_sky, double band_width_rad, double axis_angle_rad);
 
-// The N-slit of MODEL.md §4 in sky angles; the focal-plane mask is geometry::FocalMask::nslit.
+// The N-slit of docs/model.md §4 in sky angles; the focal-plane mask is geometry::FocalMask::nslit.
 struct NSlitDesign {
   double length_rad = 0.0;   // η
   double spacing_rad = 0.0;  // a
@@ -26,7 +26,7 @@ struct NSlitDesign {
   double focal_length_m = 1.0;
   geometry::NSlitShape shape() const { return {length_rad, spacing_rad, width_rad}; }
   geometry::FocalMask mask() const { return geometry::FocalMask::nslit(shape(), focal_length_m); }
-  double xi_rad() const;  // ξ with tan ξ = a/η (MODEL.md)
+  double xi_rad() const;  // ξ with tan ξ = a/η (docs/model.md)
 };
 
 // Design N-slit: η = 6°, a = 3°, w from B = 0.54 deg², focal length as given.
@@ -47,12 +47,12 @@ struct PulseTimes {
 };
 PulseTimes crossing_times(const NSlitDesign& design, double latitude_rad, double spin_rate_rad_s);
 
-// Recovery (MODEL.md §4).
+// Recovery (docs/model.md §4).
 double spin_rate_from_t2(const NSlitDesign& design, double t2_s);                  // ω = a / t2
 inline double longitude_difference_rad(double spin_rate_rad_s, double t_s) { return spin_rate_rad_s * t_s; }
 double latitude_first_order_rad(const NSlitDesign& design, double t1_s, double t2_s);  // η(t1/t2 − 1/2)
 // tan R = (−sin(η/2) cos(ωt1) + sin(ωt1) cot ξ) / cos(η/2): the diagonal taken as the great
-// circle through the bottom of the first slit (latitude −η/2) at angle ξ to it (MODEL.md).
+// circle through the bottom of the first slit (latitude −η/2) at angle ξ to it (docs/model.md).
 double latitude_exact_rad(const NSlitDesign& design, double t1_s, double t2_s);
 // Exact inverse of the planar mask geometry: tan R = k sin(ω t1 − a'/2), k = tan(η/2)/tan(a/2).
 double latitude_mask_inverse_rad(const NSlitDesign& design, double t1_s, double t2_s);

@@ -1,5 +1,5 @@
 #pragma once
-// Ranges on the command line (CLI.md "Common rules"): `start:stop:step`, inclusive of stop when it
+// Ranges on the command line (docs/cli.md "Common rules"): `start:stop:step`, inclusive of stop when it
 // falls on the grid, or a single value `start`. Values are in the flag's own unit (e.g. degrees).
 //
 //   parse_range("0:90:0.5", "--angles")  ->  {0, 0.5, ..., 90}   (181 values)

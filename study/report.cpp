@@ -65,7 +65,7 @@ Document build_document(const RunSetup& s, const ChainResult& r, const std::vect
   d.table(t);
   d.paragraph(fmt::format(
       "Conventions: exit and focal irradiance = Σ over (θ, ψ) bins of E_n · PST (E_n the normal irradiance, no cos θ_a; "
-      "MODEL.md §2). The {:g} W/m² requirement is applied to the Earth-albedo irradiance at the exit (as in the albedo "
+      "docs/model.md §2). The {:g} W/m² requirement is applied to the Earth-albedo irradiance at the exit (as in the albedo "
       "paper); the Sun's share E_s · PST(θ_sun) is listed beside it and added to the stray light the detector sees. Errors "
       "are 1σ from the PST statistics.",
       req));

@@ -1,7 +1,7 @@
 // Every scenario key: type, default, unit and meaning. This table is the one source of the
 // scenario reference (`stray run --print-defaults`) and of the strict checks in scenario.cpp.
-// Defaults reproduce the default starmapper case: MODEL.md §4 design case, the default baffle,
-// the MODEL.md §2 albedo reference case, a 500 km orbit.
+// Defaults reproduce the default starmapper case: docs/model.md §4 design case, the default baffle,
+// the docs/model.md §2 albedo reference case, a 500 km orbit.
 #include "study/scenario.h"
 
 namespace stray::study {
@@ -24,7 +24,7 @@ const std::vector<KeySpec>& scenario_schema() {
       // [materials]
       key("materials.assign", K::string_list, "[\"*=lambertian:0.04\"]", "", "Scatter model per part-name pattern, PATTERN=MODEL[:PARAMS], first match wins (absorber, mirror:R, lambertian:RHO, abg:A,B,G[,RHO])"),
       // [optics]
-      key("optics.aperture_radius_mm", K::number, "28.0", "mm", "Optics clear aperture radius (the exit aperture of the baffle; 56 mm diameter in MODEL.md section 4)", 1e-3, 1e4),
+      key("optics.aperture_radius_mm", K::number, "28.0", "mm", "Optics clear aperture radius (the exit aperture of the baffle; 56 mm diameter in docs/model.md section 4)", 1e-3, 1e4),
       key("optics.focal_length_mm", K::number, "100.0", "mm", "Focal length of the ideal lens (the project's choice: the design paper gives none)", 1e-3, 1e5),
       // [focal_plane]
       key("focal_plane.mask", K::string, "\"nslit\"", "", "Detector region on the focal plane: the N-slit, or the field rectangle", -1e308, 1e308, {"none", "nslit"}),
@@ -52,7 +52,7 @@ const std::vector<KeySpec>& scenario_schema() {
       // [albedo]
       key("albedo.altitudes_km", K::string, "\"500:800:100\"", "km", "Altitudes H of the albedo cases START:STOP:STEP"),
       key("albedo.elevations_deg", K::string, "\"22.5:35:2.5\"", "deg", "Mounting elevations phi of the albedo cases START:STOP:STEP"),
-      key("albedo.sun_deg", K::number_list, "[0.0, 20.0]", "deg", "Sun (theta_sun, Phi_sun) in the orbit frame of MODEL.md section 2", -360, 360),
+      key("albedo.sun_deg", K::number_list, "[0.0, 20.0]", "deg", "Sun (theta_sun, Phi_sun) in the orbit frame of docs/model.md section 2", -360, 360),
       key("albedo.bin_deg", K::number, "0.25", "deg", "Off-axis bin width of the spectrum E_n(theta)", 0.01, 10),
       key("albedo.fov_deg", K::number, "90.0", "deg", "Only Earth cells within this half-angle of the boresight", 0.01, 180),
       key("albedo.requirement_w_m2", K::number, "1e-7", "W/m^2", "Earth-albedo stray irradiance requirement at the baffle exit", 0, 1e5),

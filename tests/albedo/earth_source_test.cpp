@@ -1,8 +1,8 @@
-// Direct ray-traced Earth against the PST convolution (MODEL.md §2, "Per off-axis angle and
+// Direct ray-traced Earth against the PST convolution (docs/model.md §2, "Per off-axis angle and
 // through the baffle"). Each sunlit visible Earth cell k is a collimated source at s_k = (θ_k, ψ_k)
 // carrying its normal irradiance E_n,k = L cos θ_e dA / r_s², so the irradiance at the baffle exit is
 //     E_exit = Σ_k E_n,k · PST_exit(s_k)
-// (PST per unit normal irradiance, MODEL.md §1). Two independent estimates of it:
+// (PST per unit normal irradiance, docs/model.md §1). Two independent estimates of it:
 //  (a) the binned spectrum E_n(θ) (0.25° bins) convolved with a forward PST curve sampled every 1°
 //      in θ at ψ = 0 (log-linear interpolation, bin centres; albedo/pst_table.h; the vaned baffle
 //      is taken as axially symmetric), 1σ from the independent per-angle errors;

@@ -1,4 +1,4 @@
-// Numerical edge cases of the Earth-albedo integral (MODEL.md §2), against closed forms.
+// Numerical edge cases of the Earth-albedo integral (docs/model.md §2), against closed forms.
 //  - Altitudes from 200 km to GEO (35 786 km), constant albedo ρ, Sun at the sub-satellite point,
 //    nadir plate: E = 2ρE_sR² ∫_{R/D}^{1} u (Du − R)(D − Ru)/(R² + D² − 2RDu)² du (u = cos c, the
 //    derivation in entrance_irradiance_test.cpp), by composite Simpson (error ≪ 1e-8); and the

@@ -1,4 +1,4 @@
-// Physics of the entrance-irradiance integral E_G = Σ L cos θ_a cos θ_e dA / r_s² (MODEL.md §2)
+// Physics of the entrance-irradiance integral E_G = Σ L cos θ_a cos θ_e dA / r_s² (docs/model.md §2)
 // against closed forms, plus the invariances of the geometry.
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 // solstice (2005-06-21 06:46 UTC), to the 0.01° accuracy of the formulae (plus the minute rounding
 // of those instants: the declination moves 0.4°/day at the equinox).
 // Orbit checks: an equatorial orbit with the Sun fixed on the ECI x axis, starting at the
-// sub-solar point: sample 0 is the orbit-frame case of MODEL.md §2 with the Sun at (0°, 0°) and
+// sub-solar point: sample 0 is the orbit-frame case of docs/model.md §2 with the Sun at (0°, 0°) and
 // the boresight along the velocity tilted up by φ, so it must give the same E_G as
 // orbit_frame_scene(); half an orbit later the satellite is behind the Earth (eclipse).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// PST curves (the CSV of stray pst) and the convolution E = Σ E_n(θ,ψ)·PST(θ,ψ) (MODEL.md §2):
+// PST curves (the CSV of stray pst) and the convolution E = Σ E_n(θ,ψ)·PST(θ,ψ) (docs/model.md §2):
 // log-linear interpolation in θ (exact for an exponential curve), linear in ψ, error propagation
 // σ_E² = Σ_k (∂E/∂PST_k)² σ_k², and the Sun's share E_s·PST(θ_sun).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// TOMS level-3 text grids (MODEL.md §3): the reader accepts exactly the layout of the shared files
+// TOMS level-3 text grids (docs/model.md §3): the reader accepts exactly the layout of the shared files
 // (3 header lines, rows south→north, 288 fixed-width 3-digit percent values 25 per line, a
 // "lat = x" trailer per row, 999 = missing), converts percent to fraction, fills and counts the
 // missing cells, refuses every malformed variant with file + line, and the writer reproduces the

@@ -1,4 +1,4 @@
-// End-to-end runs of `stray albedo` (CLI.md): the reference table of MODEL.md §2 as JSON (24 cases;
+// End-to-end runs of `stray albedo` (docs/cli.md): the reference table of docs/model.md §2 as JSON (24 cases;
 // E_G falls as the baffle tilts away from the Earth and as the satellite climbs, since the Earth's
 // disk then sits farther off axis and subtends less), the shared TOMS and CERES files, --pst and
 // --spectrum outputs, the orbit sweep, and exit status 2 with a message naming the flag/file on bad

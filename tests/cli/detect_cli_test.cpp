@@ -1,4 +1,4 @@
-// End-to-end runs of `stray detect` (CLI.md): JSON keys and types; more stray light lowers the
+// End-to-end runs of `stray detect` (docs/cli.md): JSON keys and types; more stray light lowers the
 // S/N and the limiting magnitude; a very bright focal irradiance trips the HV-cut flag; the
 // margin is S/N over the threshold; bad values exit 2 naming the flag.
 // With --scenario the verdict is the scenario detector's at the scenario's worst focal stray

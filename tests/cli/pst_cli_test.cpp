@@ -1,4 +1,4 @@
-// End-to-end runs of `stray pst` (CLI.md): the JSON keys of the contract, the CSV header, a
+// End-to-end runs of `stray pst` (docs/cli.md): the JSON keys of the contract, the CSV header, a
 // physically bounded curve (PST ≤ 1 on the exit receiver; a bare absorbing tube has only direct
 // light), bit-identical results for --threads 1 and 2 (per-path seeding, fixed-order reduction:
 // the JSON matches except for the wall time), and exit status 2 with a message naming the

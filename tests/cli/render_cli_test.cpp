@@ -1,4 +1,4 @@
-// End-to-end runs of `stray render` (CLI.md): a saved calibrated map (float TIFF + JSON sidecar)
+// End-to-end runs of `stray render` (docs/cli.md): a saved calibrated map (float TIFF + JSON sidecar)
 // drawn as a PNG of the stated size with the N-slit overlay; --json reports the map's integral
 // (Σ E·A_pixel = the star's power P, exact per-pixel Gaussian integrals) and a colour range equal
 // to the data range of the positive pixels; bad input exits 2 naming the flag/file, with no image.

@@ -1,4 +1,4 @@
-// End-to-end runs of `stray run` (CLI.md). Expected: `--print-defaults` prints the scenario
+// End-to-end runs of `stray run` (docs/cli.md). Expected: `--print-defaults` prints the scenario
 // reference; a bad scenario (unknown key, wrong type, key a module refuses) exits 2 naming the key
 // and the file:line and leaves no output folder (nor DIR.tmp) behind, and a failing run leaves the
 // previous report intact; a quick run writes report.md, report.html (figures embedded as data

@@ -1,4 +1,4 @@
-// End-to-end runs of `stray starmap` (CLI.md): the JSON keys of snr/scan/slit/filter, the S/N
+// End-to-end runs of `stray starmap` (docs/cli.md): the JSON keys of snr/scan/slit/filter, the S/N
 // recomputed from the printed components (S/N = I / sqrt(Σ i_x²)), a scan of a catalogue the
 // test writes (two stars on the ecliptic pole axis are in the band all year), α = 1 with the
 // ideal filter, and exit status 2 with a message naming the flag/key on bad input.

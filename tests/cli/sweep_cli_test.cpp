@@ -4,7 +4,7 @@
 // a wide short one (R = 40 mm, L = 100 mm) and a narrow long one (R = 28 mm, L = 200 mm). A
 // collimated source at θ = 20° casts the entrance circle onto the exit plane shifted by L·tan θ:
 // 36.4 mm for the short tube, less than R + R_exit = 68 mm, so a large direct part reaches the exit:
-// MODEL.md §1, overlap fraction of the two circles (r = 28, R = 40, d = 36.4 mm: lens area / πr²
+// docs/model.md §1, overlap fraction of the two circles (r = 28, R = 40, d = 36.4 mm: lens area / πr²
 // = 0.5029) times cos 20° = 0.4725, plus at most ~0.01 of light scattered by the wall (checked
 // within 3σ); 72.8 mm for the long tube, more than 28 + 28 = 56 mm, so no direct light
 // at all and only light scattered by a 4 % Lambertian wall (PST of order 1e-2 or less). The long

@@ -1,9 +1,9 @@
 // Focal-plane masks. Expected: (1) the N-slit width that gives the design solid angle
-// B = 0.54 deg² for η = 6°, a = 3° is w = B / (2η + √(η²+a²)) ≈ 0.0289° (MODEL.md §4);
+// B = 0.54 deg² for η = 6°, a = 3° is w = B / (2η + √(η²+a²)) ≈ 0.0289° (docs/model.md §4);
 // (2) each mask's analytic area equals the Monte Carlo estimate of its indicator over its bounds
 // (within 3σ of the binomial error); (3) uniform samples always fall inside the mask and fill
 // it evenly (equal counts in the two straight slits); (4) the exact N-slit area
-// 2wL + (s − w)·w/sin ξ agrees with MODEL.md's B·f² to first order in w and the angles.
+// 2wL + (s − w)·w/sin ξ agrees with docs/model.md's B·f² to first order in w and the angles.
 #include "geometry/focal_mask.h"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// TOML lens files (CLI.md "Lens files (TOML)"): a hand-written plano-convex N-BK7 singlet gives the
+// TOML lens files (docs/cli.md "Lens files (TOML)"): a hand-written plano-convex N-BK7 singlet gives the
 // same prescription, and so the same paraxial EFL/BFL to rounding, as the Thorlabs LA1131-A .zmx it
 // copies (R = 1/0.03883495… mm = 25.75 mm, 5.34 mm thick, Ø 25.4 mm). Every unknown key or bad value
 // is refused naming FILE:LINE and the key; the format's defaults (550 nm, stop on the first surface,

@@ -1,4 +1,4 @@
-// Forward PST estimator against closed forms (MODEL.md §1).
+// Forward PST estimator against closed forms (docs/model.md §1).
 //  - Bare absorbing tube of radius R and length L (exit disk radius R): only direct light, which
 //    must enter the top opening and land in the exit disk: PST_exit(θ) = cos θ·A(R, R, L tan θ)/(πR²),
 //    A the overlap area of two circles of radius R at distance L tan θ (cos θ: the beam's

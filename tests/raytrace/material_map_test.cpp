@@ -1,5 +1,5 @@
 // Material rules map part names by `*` patterns, the first match winning; a part that matches
-// no rule is an InputError that names the part (CLI.md `stray pst --material`).
+// no rule is an InputError that names the part (docs/cli.md `stray pst --material`).
 #include "raytrace/material_map.h"
 
 #include <gtest/gtest.h>

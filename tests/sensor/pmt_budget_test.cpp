@@ -1,4 +1,4 @@
-// Photomultiplier budget of MODEL.md §4 on hand-computed numbers (inputs deliberately unlike the
+// Photomultiplier budget of docs/model.md §4 on hand-computed numbers (inputs deliberately unlike the
 // design case):  D = 0.1 m → A = π·0.1²/4 = 7.853982e-3 m²; m = 2 with I(0) = 1e-9 W/m² →
 // I_m = 1e-9·10^(−0.8) = 1.584893e-10 W/m²; β K F_s ρ_k = 0.5·680·0.5·1e-4 = 0.017 A/W →
 // I = A·I_m·0.017 = 2.116113e-14 A. Background 50 stars/deg² × 2 deg² × 2e-13 W/m² each →

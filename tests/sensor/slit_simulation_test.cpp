@@ -1,4 +1,4 @@
-// The N-slit crossing simulation (MODEL.md §4) on a non-design slit (η = 8°, a = 5°, w = 0.04°,
+// The N-slit crossing simulation (docs/model.md §4) on a non-design slit (η = 8°, a = 5°, w = 0.04°,
 // f = 0.2 m, ω = 0.4°/s). Expected physics:
 //  - noise-free, threshold at p = 1/2: the leading edge is reached when the spot centre sits on
 //    the slit edge, for straight and inclined slits alike, so R and ω come back exactly (up to the
@@ -9,7 +9,7 @@
 //    that p's bias (no filter: the optical law).
 //  - with shot noise, the mean of R over trials is the truth within 3σ/√n (+ the p bias), ω
 //    within 3σ/√n, and the R scatter follows from the timing scatter by linear propagation
-//    dR = (η/t2)(dt1 − (t1/t2) dt2), which reduces to MODEL.md's dR ≈ 2ω dt1 (η = 2a) when dt2 = 0.
+//    dR = (η/t2)(dt1 − (t1/t2) dt2), which reduces to docs/model.md's dR ≈ 2ω dt1 (η = 2a) when dt2 = 0.
 #include <cmath>
 #include <vector>
 
@@ -119,7 +119,7 @@ TEST(SlitSimulation, NoisyTrialsRecoverRAndOmega) {
   const double k = c.design.length_rad / t2m;
   const double predicted = k * std::sqrt(cov(t1, t1) - 2 * u * cov(t1, t2) + u * u * cov(t2, t2));
   EXPECT_NEAR(sr / predicted, 1.0, 0.05);
-  // MODEL.md's sensitivity: the part of dR due to t1 alone is (η/a) ω dt1.
+  // docs/model.md's sensitivity: the part of dR due to t1 alone is (η/a) ω dt1.
   EXPECT_NEAR(k, latitude_per_t1_rad(c.design, c.spin_rate_rad_s), 1e-3 * k);
   EXPECT_LT(sr, latitude_per_t1_rad(c.design, c.spin_rate_rad_s) * st1 * 1.05);
 }

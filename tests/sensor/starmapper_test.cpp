@@ -1,13 +1,13 @@
-// Starmapper geometry (MODEL.md §4), with inputs unlike the design case:
+// Starmapper geometry (docs/model.md §4), with inputs unlike the design case:
 //  - the band |latitude| ≤ η/2 about a great circle tilted by Φ has solid angle 4π sinΦ sin(η/2)
 //    when the optical axis is at Φ to the spin axis: the swept band is the zone between the cones
 //    of half-angle Φ ∓ η/2 about the spin axis, of area 2π[cos(Φ−η/2) − cos(Φ+η/2)] =
 //    4π sinΦ sin(η/2). Checked by Monte Carlo on the sphere within 3σ of the binomial error.
 //  - straight focal-plane slits are great circles through the spin axis, so t2 = a/ω exactly; the
 //    mask inverse tan R = k sin(ωt1 − a/2) recovers R exactly from the forward model.
-//  - the first-order R = η(t1/t2 − 1/2) and the MODEL.md exact form differ by third-order terms:
+//  - the first-order R = η(t1/t2 − 1/2) and the docs/model.md exact form differ by third-order terms:
 //    scaling all angles by 1/2 divides the difference by ≈ 8.
-//  - the MODEL.md exact form is exact for its own spherical N (diagonal = great circle through the
+//  - the docs/model.md exact form is exact for its own spherical N (diagonal = great circle through the
 //    first slit's bottom (0, −η/2) at angle ξ to it), checked against a vector construction.
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// Ranges start:stop:step are inclusive of stop when it falls on the grid (CLI.md); the values are
+// Ranges start:stop:step are inclusive of stop when it falls on the grid (docs/cli.md); the values are
 // start + i·step exactly (no accumulated drift), and malformed text is an InputError naming the flag.
 #include "study/range_parse.h"
 

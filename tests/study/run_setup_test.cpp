@@ -1,7 +1,7 @@
 // The scenario → objects step of `stray run`. Expected: the shipped default scenario file
 // assets/scenarios/starmapper.toml holds exactly the built-in defaults (so `stray run` without an
 // argument and `stray run assets/scenarios/starmapper.toml` are the same run); the default maps
-// to the MODEL.md §4 design case (D = 56 mm → aperture radius 28 mm, N-slit with B = 0.54 deg²,
+// to the docs/model.md §4 design case (D = 56 mm → aperture radius 28 mm, N-slit with B = 0.54 deg²,
 // whose transmitting area is ≈ B·f², since each slit's area is f·w times its length), the §2
 // reference albedo grid (H 500..800 km step 100 → 4 altitudes, φ 22.5..35° step 2.5 → 6
 // elevations); the shipped star tracker is valid; errors found after loading name the key and
