@@ -59,6 +59,9 @@ struct Prescription {
   // The aperture as the file states it (at most one is set); neither: the stop's semi-diameter.
   std::optional<double> entrance_pupil_diameter_m;
   std::optional<double> image_f_number;     // image-space F/# = EFL / EPD (object at infinity)
+  // The largest field angle the file states (a .zmx's angle fields, FTYP type 0: max √(XFLN² + YFLN²)
+  // over the fields in use); none when it states none or only the axis.
+  std::optional<double> max_field_angle_rad;
 
   double primary_wavelength_m() const { return wavelengths_m.at(primary_wavelength); }
   // The surface marked as the stop, else the first surface.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -98,6 +99,9 @@ class Reader {
   std::vector<double> wavl_;
   std::optional<int> wavelengths_in_use_, primary_;
   int primary_line_ = 0;
+  int field_type_ = 0;                  // FTYP: 0 angle in degrees (others: heights, not read)
+  std::optional<int> fields_in_use_;
+  std::vector<double> xfln_, yfln_;     // XFLN / YFLN per field slot
   std::vector<RawSurface> surfaces_;
 };
 
@@ -141,7 +145,19 @@ void Reader::global_record(const Line& l) {
     primary_ = static_cast<int>(number(l, 1));
     primary_line_ = l.number;
   } else if (r == "FTYP") {
+    if (l.tokens.size() > 1) field_type_ = static_cast<int>(number(l, 1));
+    if (l.tokens.size() > 3) fields_in_use_ = static_cast<int>(number(l, 3));
     if (l.tokens.size() > 4) wavelengths_in_use_ = static_cast<int>(number(l, 4));
+  } else if (r == "XFLN" || r == "YFLN") {
+    // Field coordinates, one per field slot; read leniently (they do not change the prescription).
+    std::vector<double>& values = r == "XFLN" ? xfln_ : yfln_;
+    values.clear();
+    for (std::size_t i = 1; i < l.tokens.size(); ++i) {
+      double v = 0.0;
+      const std::string& t = l.tokens[i];
+      const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+      values.push_back(ec == std::errc() && end == t.data() + t.size() && std::isfinite(v) ? v : 0.0);
+    }
   } else {
     static const std::set<std::string> kSurfaceOnly = {"TYPE", "CURV", "CONI", "DISZ", "GLAS", "DIAM",
                                                        "CLAP", "FLAP", "STOP", "PARM", "XDAT"};
@@ -271,6 +287,16 @@ Prescription Reader::read(const std::string& text) {
   for (std::size_t i = 1; i + 1 < surfaces_.size(); ++i) p.surfaces.push_back(convert(surfaces_[i]));
   if (enpd_) p.entrance_pupil_diameter_m = *enpd_ * metres_per_unit_;
   p.image_f_number = fnum_;
+  if (field_type_ == 0) {
+    const std::size_t n = fields_in_use_ ? static_cast<std::size_t>(std::max(*fields_in_use_, 0))
+                                         : std::max(xfln_.size(), yfln_.size());
+    double largest_deg = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = i < xfln_.size() ? xfln_[i] : 0.0, y = i < yfln_.size() ? yfln_[i] : 0.0;
+      largest_deg = std::max(largest_deg, std::hypot(x, y));
+    }
+    if (largest_deg > 0.0 && largest_deg < 90.0) p.max_field_angle_rad = largest_deg * std::numbers::pi / 180.0;
+  }
 
   // Wavelengths (always µm): the WAVM slots in use, else WAVL.
   std::vector<double> um;

@@ -2,8 +2,9 @@
 // Zemax OpticStudio sequential lens files (.zmx) read into a Prescription.
 //
 // Read: UTF-8/ASCII or UTF-16 (text_encoding.h), CRLF or LF. Global records UNIT (MM, CM, IN,
-// METER), NAME, MODE (SEQ only), ENPD / FNUM / FLOA (the aperture), WAVM / WAVL (µm), FTYP (its 4th
-// number: how many wavelengths are in use), PWAV (the primary). Surface records (indented, after
+// METER), NAME, MODE (SEQ only), ENPD / FNUM / FLOA (the aperture), WAVM / WAVL (µm), FTYP (its 1st
+// number: the field type, 0 = angles; its 3rd and 4th: how many fields and wavelengths are in use),
+// XFLN / YFLN (angle fields: the largest becomes max_field_angle_rad), PWAV (the primary). Surface records (indented, after
 // SURF n): TYPE (STANDARD, the default when absent, or EVENASPH), CURV, CONI, DISZ (INFINITY on the
 // object surface only), GLAS (a catalogue name, MIRROR, or — solve type 1 — a model glass from the
 // inline n_d and V_d), DIAM (semi-diameter), CLAP / FLAP (a circular aperture: its radius becomes
