@@ -56,9 +56,11 @@ Eigen::Vector3d normal_at(const Surface& s, const Eigen::Vector3d& q) {
 }  // namespace
 
 RealRayResult trace_real_ray(const Prescription& lens, double wavelength_m, const Eigen::Vector3d& origin_m,
-                             const Eigen::Vector3d& direction, double image_z_m) {
+                             const Eigen::Vector3d& direction, double image_z_m,
+                             std::vector<Eigen::Vector3d>* path) {
   RealRayResult out;
   Eigen::Vector3d o = origin_m, d = direction.normalized();
+  if (path) path->push_back(o);
   for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
     const Surface& s = lens.surfaces[i];
     const Eigen::Vector3d vertex(0.0, 0.0, lens.vertex_z_m(i));
@@ -72,6 +74,7 @@ RealRayResult trace_real_ray(const Prescription& lens, double wavelength_m, cons
       return out;
     }
     o = vertex + q;
+    if (path) path->push_back(o);
     if (s.semi_diameter_m && r > *s.semi_diameter_m) {
       out.fate = RayFate::vignetted;
       out.position_m = o, out.direction = d;
@@ -103,24 +106,27 @@ RealRayResult trace_real_ray(const Prescription& lens, double wavelength_m, cons
   out.position_m = o + (image_z_m - o.z()) / d.z() * d;
   out.direction = d;
   out.fate = RayFate::arrived;
+  if (path) path->push_back(out.position_m);
   return out;
 }
 
-SpotResult real_ray_spot_rms(const Prescription& lens, double wavelength_m, double field_angle_rad, int rings) {
+Eigen::Vector3d collimated_ray_origin(const Prescription& lens, double field_angle_rad, double pupil_x_m,
+                                      double pupil_y_m, double z_pupil_m) {
+  const Eigen::Vector3d d(0.0, std::sin(field_angle_rad), std::cos(field_angle_rad));
+  // Start well in front of the first surface (past the deepest a sphere of its radius can reach).
+  const double c1 = lens.surfaces.front().curvature_per_m;
+  const double z_start = std::min(0.0, z_pupil_m) - 0.01 - (c1 != 0.0 ? 2.0 / std::abs(c1) : 0.0);
+  const Eigen::Vector3d at_pupil(pupil_x_m, pupil_y_m, z_pupil_m);
+  return at_pupil + (z_start - z_pupil_m) / d.z() * d;
+}
+
+PupilRays trace_pupil_rays(const Prescription& lens, double wavelength_m, double field_angle_rad, int rings) {
   const ParaxialResult paraxial = analyse_paraxial(lens, wavelength_m);
   const double pupil_radius = 0.5 * paraxial.entrance_pupil_diameter_m;
   const double z_pupil = paraxial.entrance_pupil_z_m;
   const Eigen::Vector3d d(0.0, std::sin(field_angle_rad), std::cos(field_angle_rad));
-  // Start well in front of the first surface (past the deepest a sphere of its radius can reach).
-  const double c1 = lens.surfaces.front().curvature_per_m;
-  const double z_start = std::min(0.0, z_pupil) - 0.01 - (c1 != 0.0 ? 2.0 / std::abs(c1) : 0.0);
-
-  SpotResult spot;
-  spot.image_z_m = paraxial.paraxial_image_z_m;
-  struct Hit {
-    double weight, x, y;
-  };
-  std::vector<Hit> hits;
+  PupilRays out;
+  out.image_z_m = paraxial.paraxial_image_z_m;
   rings = std::max(rings, 1);
   for (int k = 0; k < rings; ++k) {
     const double rho = pupil_radius * std::sqrt((k + 0.5) / rings);
@@ -128,20 +134,33 @@ SpotResult real_ray_spot_rms(const Prescription& lens, double wavelength_m, doub
     const double weight = 1.0 / (static_cast<double>(rings) * spokes);
     for (int m = 0; m < spokes; ++m) {
       const double phi = 2.0 * std::numbers::pi * (m + 0.5) / spokes;
-      const Eigen::Vector3d at_pupil(rho * std::cos(phi), rho * std::sin(phi), z_pupil);
-      const Eigen::Vector3d origin = at_pupil + (z_start - z_pupil) / d.z() * d;
-      const RealRayResult ray = trace_real_ray(lens, wavelength_m, origin, d, spot.image_z_m);
-      ++spot.rays;
-      switch (ray.fate) {
-        case RayFate::arrived:
-          ++spot.arrived;
-          spot.transmitted_fraction += weight;
-          hits.push_back({weight, ray.position_m.x(), ray.position_m.y()});
-          break;
-        case RayFate::vignetted: ++spot.vignetted; break;
-        case RayFate::total_internal_reflection: ++spot.total_internal_reflection; break;
-        case RayFate::missed: ++spot.missed; break;
-      }
+      const Eigen::Vector3d origin =
+          collimated_ray_origin(lens, field_angle_rad, rho * std::cos(phi), rho * std::sin(phi), z_pupil);
+      out.rays.push_back({weight, trace_real_ray(lens, wavelength_m, origin, d, out.image_z_m)});
+    }
+  }
+  return out;
+}
+
+SpotResult real_ray_spot_rms(const Prescription& lens, double wavelength_m, double field_angle_rad, int rings) {
+  const PupilRays bundle = trace_pupil_rays(lens, wavelength_m, field_angle_rad, rings);
+  SpotResult spot;
+  spot.image_z_m = bundle.image_z_m;
+  struct Hit {
+    double weight, x, y;
+  };
+  std::vector<Hit> hits;
+  for (const PupilRay& p : bundle.rays) {
+    ++spot.rays;
+    switch (p.ray.fate) {
+      case RayFate::arrived:
+        ++spot.arrived;
+        spot.transmitted_fraction += p.weight;
+        hits.push_back({p.weight, p.ray.position_m.x(), p.ray.position_m.y()});
+        break;
+      case RayFate::vignetted: ++spot.vignetted; break;
+      case RayFate::total_internal_reflection: ++spot.total_internal_reflection; break;
+      case RayFate::missed: ++spot.missed; break;
     }
   }
   if (hits.empty()) return spot;

@@ -6,6 +6,7 @@
 // pupil (no real-ray aiming). The ray tracer of the stray-light runs lives in raytrace/; this one
 // gives the spot size the CLI reports (`spot_rms_um`) and a check of the paraxial results.
 #include <cstddef>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -23,9 +24,30 @@ struct RealRayResult {
 };
 
 // Trace one ray (origin in object space, in front of the first surface) to the plane z = image_z_m.
-// z is along the axis, the first vertex at z = 0.
+// z is along the axis, the first vertex at z = 0. With `path`, the origin, every surface hit and
+// (arrived) the image-plane point are appended to it.
 RealRayResult trace_real_ray(const Prescription& lens, double wavelength_m, const Eigen::Vector3d& origin_m,
-                             const Eigen::Vector3d& direction, double image_z_m);
+                             const Eigen::Vector3d& direction, double image_z_m,
+                             std::vector<Eigen::Vector3d>* path = nullptr);
+
+// The origin of a collimated ray at field angle θ (direction (0, sin θ, cos θ)) that crosses the
+// entrance-pupil plane z_pupil_m at (x, y), placed in front of everything the first surface can reach.
+Eigen::Vector3d collimated_ray_origin(const Prescription& lens, double field_angle_rad, double pupil_x_m,
+                                      double pupil_y_m, double z_pupil_m);
+
+// One ray of a pupil sampling: its weight (area share, the weights sum to 1) and what became of it.
+struct PupilRay {
+  double weight = 0.0;
+  RealRayResult ray;
+};
+
+// Collimated rays at field angle θ (in the y–z plane) filling the paraxial entrance pupil on `rings`
+// equal-area rings (ring k has 6k + 6 rays), traced to the paraxial image plane (`image_z_m`).
+struct PupilRays {
+  double image_z_m = 0.0;
+  std::vector<PupilRay> rays;
+};
+PupilRays trace_pupil_rays(const Prescription& lens, double wavelength_m, double field_angle_rad, int rings);
 
 struct SpotResult {
   double rms_radius_m = 0.0;  // about the centroid, over the rays that arrive
