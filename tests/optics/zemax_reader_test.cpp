@@ -5,7 +5,9 @@
 //  - the Double Gauss (US 583,336 ex. 2): EFL 49.4 mm (its own merit-function target), to 0.5 %;
 //  - Edmund 49-270 (UTF-16LE with BOM): its last DISZ is a paraxial-focus solve, so it is the
 //    paraxial BFL OpticStudio computed, to 0.1 % (SCHOTT data here as there);
-//  - the Cooke triplet's model glasses (GLAS name 1 0 nd vd) take the inline n_d exactly.
+//  - the Cooke triplet's model glasses (GLAS name 1 0 nd vd) take the inline n_d exactly;
+//  - angle fields (FTYP 0): the largest of the fields in use is the field edge (triplet 12°, Double
+//    Gauss 24°); the vendor files state only the axis, so none.
 // Every refusal names FILE:LINE.
 #include <gtest/gtest.h>
 
@@ -115,6 +117,14 @@ TEST(ZemaxReader, CookeTripletModelGlassesAndFloat32Numbers) {
   EXPECT_EQ(p.surfaces[5].material.glass.index(kLineD_m), 1.6906219720840454);  // N-LAK9 model
   EXPECT_NEAR(p.wavelengths_m[0], 0.48613269999999997e-6, 1e-20);
   EXPECT_EQ(p.primary_wavelength, 1u);
+}
+
+TEST(ZemaxReader, LargestAngleFieldIsTheFieldEdge) {
+  const double deg = M_PI / 180.0;
+  EXPECT_NEAR(*read_zemax(lens_data("cooke_triplet_optiland_lens1.zmx")).max_field_angle_rad, 12.000000333930423 * deg, 1e-15);
+  EXPECT_NEAR(*read_zemax(lens_data("double_gauss_US583336-2.zmx")).max_field_angle_rad, 24.0 * deg, 1e-15);
+  for (const char* f : {"singlet_thorlabs_LA1131-A.zmx", "doublet_thorlabs_AC254-100-A.zmx", "doublet_edmund_49270_utf16.zmx"})
+    EXPECT_FALSE(read_zemax(lens_data(f)).max_field_angle_rad.has_value()) << f;
 }
 
 }  // namespace
