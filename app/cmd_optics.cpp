@@ -84,7 +84,7 @@ void add_optics_command(CLI::App& parent, const GlobalOptions& /*global*/) {
       "JSON keys: lens, name, wavelength_nm, efl_mm, bfl_mm, epd_mm, f_number, total_track_mm, spot_rms_um (on-axis\n"
       "collimated real rays filling the entrance pupil, at the paraxial image plane), spot_rms_best_focus_um,\n"
       "best_focus_shift_mm (best-focus plane minus paraxial image plane), field (angle_deg, chief_ray_height_mm,\n"
-      "paraxial_height_mm = EFL tan θ, distortion_pct), vignetting_at_field_edge, ghosts (surfaces [i, j], \n"
+      "paraxial_height_mm = EFL tan θ, distortion_pct), vignetting_at_field_edge, ghosts (surfaces [i, j],\n"
       "focus_from_image_mm; surface N+1 is the detector), surfaces (radius_mm, null for a plane; conic, thickness_mm,\n"
       "material, index, semi_diameter_mm).");
   cmd->callback([o] { run_optics_inspect(*o); });
