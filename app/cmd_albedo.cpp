@@ -30,7 +30,7 @@ namespace {
 
 using namespace stray::albedo;
 using nlohmann::json;
-using study::AlbedoCase;
+using study::AlbedoCaseIrradiance;
 
 // ---------------------------------------------------------------- stray albedo
 struct AlbedoOptions {
@@ -56,7 +56,7 @@ Eigen::Vector3d vector3(const std::vector<double>& v, const char* flag, bool uni
   return x;
 }
 
-json case_json(const AlbedoCase& c) {
+json case_json(const AlbedoCaseIrradiance& c) {
   const AlbedoScene& s = c.scene;
   const SunView sun = sun_view(s);
   const double elevation = rad_to_deg(std::asin(std::clamp(s.boresight.dot(s.satellite_m.normalized()), -1.0, 1.0)));
@@ -147,7 +147,7 @@ void run_albedo(const AlbedoOptions& o, const GlobalOptions& global) {
   }
   const PstTable* exit_pst = in.exit_pst ? &*in.exit_pst : nullptr;
   const PstTable* focal_pst = in.focal_pst ? &*in.focal_pst : nullptr;
-  const std::vector<AlbedoCase> cases = study::albedo_cases(scenes, in.grid, in.integration, exit_pst, focal_pst);
+  const std::vector<AlbedoCaseIrradiance> cases = study::albedo_cases(scenes, in.grid, in.integration, exit_pst, focal_pst);
   if (!o.spectrum.empty())
     write_file_atomically(o.spectrum, [&](std::ostream& out) {
       study::write_albedo_spectrum_csv(out, cases, exit_pst, focal_pst);
@@ -178,7 +178,7 @@ void run_albedo(const AlbedoOptions& o, const GlobalOptions& global) {
     if (in.exit_pst || in.focal_pst) j["pst_convention"] = pst_convention();
     if (!o.spectrum.empty()) j["spectrum_file"] = o.spectrum;
     j["cases"] = json::array();
-    for (const AlbedoCase& c : cases) j["cases"].push_back(case_json(c));
+    for (const AlbedoCaseIrradiance& c : cases) j["cases"].push_back(case_json(c));
     fmt::print("{}\n", j.dump(2));
     return;
   }
@@ -192,7 +192,7 @@ void run_albedo(const AlbedoOptions& o, const GlobalOptions& global) {
   if (in.focal_pst) header += fmt::format(" {:>14} {:>11}", "E_focal [W/m²]", "± [W/m²]");
   header += fmt::format(" {:>12} {}", "θ_sun [deg]", "Sun");
   fmt::print("{}\n", header);
-  for (const AlbedoCase& c : cases) {
+  for (const AlbedoCaseIrradiance& c : cases) {
     const SunView sun = sun_view(c.scene);
     const double elevation = rad_to_deg(std::asin(c.scene.boresight.dot(c.scene.satellite_m.normalized())));
     std::string row = fmt::format("{:>9.1f} {:>9.2f} {:>14.6g} {:>14.6g}", c.scene.altitude_m() / 1e3, elevation,

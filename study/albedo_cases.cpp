@@ -9,13 +9,13 @@
 
 namespace stray::study {
 
-std::vector<AlbedoCase> albedo_cases(const std::vector<albedo::AlbedoScene>& scenes,
+std::vector<AlbedoCaseIrradiance> albedo_cases(const std::vector<albedo::AlbedoScene>& scenes,
                                      const albedo::ReflectanceGrid& grid,
                                      const albedo::IntegrationOptions& integration,
                                      const albedo::PstTable* exit_pst, const albedo::PstTable* focal_pst) {
-  std::vector<AlbedoCase> cases;
+  std::vector<AlbedoCaseIrradiance> cases;
   for (const albedo::AlbedoScene& scene : scenes) {
-    AlbedoCase c{scene, albedo::entrance_irradiance(scene, grid, integration), {}, {}, {}, {}};
+    AlbedoCaseIrradiance c{scene, albedo::entrance_irradiance(scene, grid, integration), {}, {}, {}, {}};
     if (exit_pst) c.exit = convolve(c.result.spectrum, *exit_pst), c.sun_exit = sun_through_pst(scene, *exit_pst);
     if (focal_pst) c.focal = convolve(c.result.spectrum, *focal_pst), c.sun_focal = sun_through_pst(scene, *focal_pst);
     cases.push_back(std::move(c));
@@ -23,14 +23,14 @@ std::vector<AlbedoCase> albedo_cases(const std::vector<albedo::AlbedoScene>& sce
   return cases;
 }
 
-void write_albedo_spectrum_csv(std::ostream& out, const std::vector<AlbedoCase>& cases,
+void write_albedo_spectrum_csv(std::ostream& out, const std::vector<AlbedoCaseIrradiance>& cases,
                                const albedo::PstTable* exit_pst, const albedo::PstTable* focal_pst) {
   out << "altitude_km,elevation_deg,theta_min_deg,theta_max_deg,psi_min_deg,psi_max_deg,"
          "entrance_irradiance_w_m2,normal_irradiance_w_m2";
   if (exit_pst) out << ",pst_exit,exit_irradiance_w_m2";
   if (focal_pst) out << ",pst_focal,focal_irradiance_w_m2";
   out << '\n';
-  for (const AlbedoCase& c : cases) {
+  for (const AlbedoCaseIrradiance& c : cases) {
     const auto& sp = c.result.spectrum;
     const double elevation = rad_to_deg(std::asin(c.scene.boresight.dot(c.scene.satellite_m.normalized())));
     for (int t = 0; t < sp.theta_bins; ++t)

@@ -13,21 +13,21 @@
 
 namespace stray::study {
 
-struct AlbedoCase {
+struct AlbedoCaseIrradiance {
   albedo::AlbedoScene scene;
   albedo::AlbedoResult result;
   std::optional<albedo::PstConvolution> exit, focal, sun_exit, sun_focal;  // with the PST curve only
 };
 
 // One case per scene, in order; `exit_pst` / `focal_pst` may be null.
-std::vector<AlbedoCase> albedo_cases(const std::vector<albedo::AlbedoScene>& scenes,
+std::vector<AlbedoCaseIrradiance> albedo_cases(const std::vector<albedo::AlbedoScene>& scenes,
                                      const albedo::ReflectanceGrid& grid,
                                      const albedo::IntegrationOptions& integration,
                                      const albedo::PstTable* exit_pst, const albedo::PstTable* focal_pst);
 
 // The spectrum E_G(θ,ψ), E_n(θ,ψ) of every case (bins with E_n = 0 left out), and PST × E_n for
 // each curve given: one CSV row per bin, with a header.
-void write_albedo_spectrum_csv(std::ostream& out, const std::vector<AlbedoCase>& cases,
+void write_albedo_spectrum_csv(std::ostream& out, const std::vector<AlbedoCaseIrradiance>& cases,
                                const albedo::PstTable* exit_pst, const albedo::PstTable* focal_pst);
 
 }  // namespace stray::study

@@ -11,12 +11,12 @@
 
 namespace stray::study {
 
-plot::Figure albedo_figure(const std::vector<AlbedoCase>& cases, const AlbedoFigureSpec& spec) {
+plot::Figure albedo_figure(const std::vector<AlbedoCaseIrradiance>& cases, const AlbedoFigureSpec& spec) {
   const std::vector<double>& altitudes_km = spec.altitudes_km;
   const std::vector<double>& elevations_deg = spec.elevations_deg;
   using plot::AxisScale;
   if (cases.size() == 1) {
-    const AlbedoCase& c = cases.front();
+    const AlbedoCaseIrradiance& c = cases.front();
     const auto& sp = c.result.spectrum;
     const double elevation = rad_to_deg(std::asin(std::clamp(c.scene.boresight.dot(c.scene.satellite_m.normalized()), -1.0, 1.0)));
     plot::Figure fig(fmt::format("Albedo spectrum: {}, H = {:g} km, φ = {:.4g}°", spec.grid_source,
@@ -60,7 +60,7 @@ plot::Figure albedo_figure(const std::vector<AlbedoCase>& cases, const AlbedoFig
     std::vector<double> x, e_in, e_exit, e_exit_err, e_focal, e_focal_err;
     const std::size_t count = vs_elevation ? ne : altitudes_km.size();
     for (std::size_t k = 0; k < count; ++k) {
-      const AlbedoCase& c = cases[vs_elevation ? g * ne + k : k * ne + g];
+      const AlbedoCaseIrradiance& c = cases[vs_elevation ? g * ne + k : k * ne + g];
       x.push_back(vs_elevation ? elevations_deg[k] : altitudes_km[k]);
       e_in.push_back(c.result.entrance_irradiance_w_m2);
       if (c.exit) e_exit.push_back(c.exit->irradiance_w_m2), e_exit_err.push_back(c.exit->error_w_m2);

@@ -19,6 +19,6 @@ struct AlbedoFigureSpec {
   std::vector<double> altitudes_km, elevations_deg;  // the grid of the cases, altitude-major
 };
 
-plot::Figure albedo_figure(const std::vector<AlbedoCase>& cases, const AlbedoFigureSpec& spec);
+plot::Figure albedo_figure(const std::vector<AlbedoCaseIrradiance>& cases, const AlbedoFigureSpec& spec);
 
 }  // namespace stray::study
