@@ -17,25 +17,19 @@
 #include "optics/glass_catalog.h"
 #include "optics/lens_metrics.h"
 #include "optics/paraxial.h"
+#include "tests/optics/test_files.h"
 #include "optics/real_ray.h"
 
 namespace stray::optics {
 namespace {
 
-Surface surface(double radius_m, double thickness_m, Material material, double semi_diameter_m) {
-  Surface s;
-  s.curvature_per_m = std::isinf(radius_m) ? 0.0 : 1.0 / radius_m;
-  s.thickness_m = thickness_m;
-  s.material = std::move(material);
-  s.semi_diameter_m = semi_diameter_m;
-  return s;
-}
+using testing::make_surface;
 
 // The CLI.md example: R 51.68 mm, 4 mm of N-BK7, semi-diameter 12.7 mm, plane rear, 97 mm to the image.
 Prescription plano_convex() {
   Prescription p;
-  p.surfaces.push_back(surface(0.05168, 0.004, material_from_name("N-BK7", GlassCatalog::standard()), 0.0127));
-  p.surfaces.push_back(surface(INFINITY, 0.097, Material::air(), 0.0127));
+  p.surfaces.push_back(make_surface(0.05168, 0.004, material_from_name("N-BK7", GlassCatalog::standard()), 0.0127));
+  p.surfaces.push_back(make_surface(INFINITY, 0.097, Material::air(), 0.0127));
   return p;
 }
 
@@ -85,8 +79,8 @@ TEST(LensMetrics, BestFocusAtFullApertureBeatsTheParaxialFocus) {
 TEST(LensMetrics, ThinLensWithStopOnItHasNoDistortion) {
   Prescription p;
   const Material bk7 = material_from_name("N-BK7", GlassCatalog::standard());
-  p.surfaces.push_back(surface(0.2, 0.0005, bk7, 0.005));
-  p.surfaces.push_back(surface(-0.2, 0.19, Material::air(), 0.005));
+  p.surfaces.push_back(make_surface(0.2, 0.0005, bk7, 0.005));
+  p.surfaces.push_back(make_surface(-0.2, 0.19, Material::air(), 0.005));
   const ParaxialResult paraxial = analyse_paraxial(p, kWavelength);
   for (double deg : {0.5, 1.0, 2.0}) {
     const double theta = deg * M_PI / 180.0;

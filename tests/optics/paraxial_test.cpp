@@ -14,18 +14,12 @@
 
 #include "core/error.h"
 #include "optics/paraxial.h"
+#include "tests/optics/test_files.h"
 
 namespace stray::optics {
 namespace {
 
-Surface make_surface(double radius_m, double thickness_m, Material material, double semi_diameter_m) {
-  Surface s;
-  s.curvature_per_m = std::isinf(radius_m) ? 0.0 : 1.0 / radius_m;
-  s.thickness_m = thickness_m;
-  s.material = std::move(material);
-  s.semi_diameter_m = semi_diameter_m;
-  return s;
-}
+using testing::make_surface;
 
 Prescription singlet(double r1, double r2, double t, double back) {
   Prescription p;
