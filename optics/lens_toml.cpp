@@ -137,6 +137,7 @@ Prescription parse_lens_toml(const std::string& text, const std::string& file, c
       auto v = as_number(node);
       if (!v || !(*v > 0.0) || !std::isfinite(*v)) throw_input_error("{}: key 'wavelength_nm': expected a positive number", at);
       p.wavelengths_m = {*v * 1e-9};
+      p.wavelengths_given = true;
     } else if (key == "surface") {
       if (!node.is_array_of_tables()) throw_input_error("{}: key 'surface': write [[surface]] tables", at);
       for (const auto& entry : *node.as_array()) {

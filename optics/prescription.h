@@ -55,6 +55,7 @@ struct Prescription {
   std::string source;                       // the file it was read from
   std::vector<double> wavelengths_m{550e-9};
   std::size_t primary_wavelength = 0;       // index into wavelengths_m
+  bool wavelengths_given = false;           // false: the file names none (550 nm assumed)
   std::vector<Surface> surfaces;
   // The aperture as the file states it (at most one is set); neither: the stop's semi-diameter.
   std::optional<double> entrance_pupil_diameter_m;

@@ -309,6 +309,7 @@ Prescription Reader::read(const std::string& text) {
   }
   if (!um.empty()) {
     p.wavelengths_m.clear();
+    p.wavelengths_given = true;
     for (double w : um) p.wavelengths_m.push_back(w * 1e-6);
     const int primary = primary_.value_or(1);
     if (primary < 1 || primary > static_cast<int>(um.size()))

@@ -48,7 +48,7 @@ LensInspection inspect_lens(const LensInspectionRequest& request) {
     check_lens_wavelength(lens, out.wavelength_m, "--wavelength-nm");
   } else {
     out.wavelength_m = lens.primary_wavelength_m();
-    out.wavelength_source = "lens file";
+    out.wavelength_source = lens.wavelengths_given ? "lens file" : "default; the lens file names none";
     check_lens_wavelength(lens, out.wavelength_m, out.file + ": primary wavelength");
   }
 

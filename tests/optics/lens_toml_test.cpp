@@ -59,6 +59,8 @@ TEST(LensToml, HandWrittenSingletEqualsTheZemaxFile) {
     EXPECT_EQ(a.is_stop, b.is_stop);
   }
   EXPECT_NEAR(t.primary_wavelength_m(), z.primary_wavelength_m(), 1e-20);
+  EXPECT_TRUE(t.wavelengths_given);  // wavelength_nm
+  EXPECT_TRUE(z.wavelengths_given);  // the WAVM lines
   const ParaxialResult rt = analyse_paraxial(t, t.primary_wavelength_m());
   const ParaxialResult rz = analyse_paraxial(z, z.primary_wavelength_m());
   EXPECT_NEAR(rt.efl_m, rz.efl_m, 1e-12 * rz.efl_m);
@@ -84,6 +86,7 @@ semi_diameter_mm = 5
 coating = "uncoated"
 )", "lens.toml");
   EXPECT_NEAR(p.primary_wavelength_m(), 550e-9, 1e-20);
+  EXPECT_FALSE(p.wavelengths_given);  // 550 nm is assumed, not read
   EXPECT_EQ(p.stop_index(), 0u);
   EXPECT_NEAR(p.surfaces[0].curvature_per_m, 20.0, 1e-12);
   EXPECT_EQ(p.surfaces[0].conic, -1.0);
