@@ -1,1 +1,1 @@
-stray_library(raytrace DEPS stray::geometry embree TBB::tbb)
+stray_library(raytrace DEPS stray::geometry stray::optics embree TBB::tbb)

@@ -12,6 +12,7 @@
 #include "core/units.h"
 #include "core/work_share.h"
 #include "raytrace/forward_estimator.h"
+#include "raytrace/forward_path.h"
 #include "raytrace/scatter_frame.h"
 #include "raytrace/simple_scatter.h"
 #include "raytrace/tally_reduce.h"
@@ -26,8 +27,20 @@ struct Start {
   double weight = 0.0;
 };
 
-Start start_on_receiver(const Receiver& receiver, Rng& rng) {
+Start start_on_receiver(const PstProblem& problem, Rng& rng) {
+  const Receiver& receiver = problem.receiver;
   Start s;
+  if (receiver.traced()) {
+    // A uniform point of the mask on the detector, a cosine-weighted direction up into the lens:
+    // PST = π·(1 − R_det)·E[L/E_in] (the detector absorbs 1 − R_det of what reaches it).
+    const OpticalSurface& detector = *problem.scene->optical(static_cast<int>(problem.scene->part_count()) - 1);
+    STRAY_CHECK(detector.kind == OpticalSurface::Kind::detector);
+    const Eigen::Vector2d m = receiver.mask().sample_uniform(rng.uniform(), rng.uniform());
+    s.ray = Ray{Eigen::Vector3d(m.x(), m.y(), detector.vertex_z_m),
+                LambertianScatter::cosine_hemisphere(rng.uniform(), rng.uniform()), kOpticalTnearM};
+    s.weight = kPi * (1.0 - detector.reflectance.value_or(0.0));
+    return s;
+  }
   const double radius = receiver.aperture_radius_m();
   const double r = radius * std::sqrt(rng.uniform());
   const double phi = 2 * kPi * rng.uniform();
@@ -53,6 +66,7 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   STRAY_CHECK(problem.scene != nullptr);
   const Scene& scene = *problem.scene;
   const Receiver& receiver = problem.receiver;
+  const bool traced = receiver.traced();
   const std::size_t parts = scene.part_count();
   const std::size_t n_dirs = directions.size();
   const std::uint64_t n_paths = options.paths_per_angle;
@@ -83,17 +97,29 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
       for (std::uint64_t path = first; path < last; ++path) {
         Rng rng(options.seed, kAdjointStream, path);
         std::fill(scores.begin(), scores.end(), 0.0);
-        Start start = start_on_receiver(receiver, rng);
+        Start start = start_on_receiver(problem, rng);
         Ray ray = start.ray;
         double throughput = 1.0;
         int first_part = -1;
+        bool reflected = false, optics_scatter = false;
         for (int order = 1; order <= options.max_order; ++order) {
-          const Hit hit = scene.intersect(ray);
-          if (!hit.valid()) break;
-          if (order > 1 && receiver.cross(ray.origin_m, ray.direction, hit.distance_m).through_aperture) break;
+          Hit hit;
+          if (traced) {
+            // Through the lens's specular chain (refraction, Fresnel, detector reflection).
+            const ChainEnd end = follow_optics(problem, ray, rng, reflected);
+            if (end.kind != ChainEnd::Kind::mesh) break;
+            hit = end.hit;
+          } else {
+            hit = scene.intersect(ray);
+            if (!hit.valid()) break;
+            if (order > 1 && receiver.cross(ray.origin_m, ray.direction, hit.distance_m).through_aperture) break;
+          }
           const ScatterModel& model = problem.materials[static_cast<std::size_t>(hit.part)];
           if (model.is_absorber()) break;
           if (first_part < 0) first_part = hit.part;
+          optics_scatter = optics_scatter || static_cast<std::size_t>(hit.part) >= problem.first_lens_part;
+          const std::size_t mechanism = static_cast<std::size_t>(
+              optics_scatter ? Mechanism::optics_scatter : reflected ? Mechanism::ghost : Mechanism::baffle);
           const Eigen::Vector3d p = ray.origin_m + hit.distance_m * ray.direction;
           const Eigen::Vector3d n = hit.normal.dot(ray.direction) < 0 ? hit.normal : Eigen::Vector3d(-hit.normal);
           const Frame frame = Frame::from_normal(n);
@@ -110,6 +136,7 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
               scores[j] += v;
               tallies[j].by_order[static_cast<std::size_t>(order)] += v;
               tallies[j].by_part[static_cast<std::size_t>(first_part)] += v;
+              tallies[j].by_mechanism[mechanism] += v;
             }
           }
           const ScatterSample s = model.sample(wo, rng);
@@ -143,6 +170,8 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
     const PstPoint& d = direct.points[j];
     point.direct = d.direct;
     point.by_order[0] = d.direct.mean;
+    point.by_mechanism[static_cast<std::size_t>(Mechanism::direct)] = d.by_mechanism[static_cast<std::size_t>(Mechanism::direct)];
+    point.by_mechanism[static_cast<std::size_t>(Mechanism::ghost)] += d.by_mechanism[static_cast<std::size_t>(Mechanism::ghost)];
     point.pst.mean = d.direct.mean + point.scattered.mean;
     point.pst.std_error = std::hypot(d.direct.std_error, point.scattered.std_error);
     point.energy = d.energy;

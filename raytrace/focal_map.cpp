@@ -40,11 +40,13 @@ using BlockTracer = std::function<void(std::uint64_t first, std::uint64_t last, 
 PstProblem map_problem(const PstProblem& problem, const FocalMapSpec& spec) {
   STRAY_CHECK(problem.scene != nullptr);
   STRAY_CHECK(problem.materials.size() == problem.scene->part_count());
-  STRAY_CHECK(problem.receiver.kind() == Receiver::Kind::focal);
+  STRAY_CHECK(problem.receiver.kind() == Receiver::Kind::focal || problem.receiver.traced());
   STRAY_CHECK(spec.cols > 0 && spec.rows > 0 && spec.width_m > 0 && spec.height_m > 0);
   PstProblem mapped = problem;
-  mapped.receiver = Receiver::focal_plane(problem.receiver.aperture_radius_m(), problem.receiver.focal_length_m(),
-                                          geometry::FocalMask::rectangle(spec.width_m / 2, spec.height_m / 2));
+  const geometry::FocalMask rectangle = geometry::FocalMask::rectangle(spec.width_m / 2, spec.height_m / 2);
+  const Receiver& r = problem.receiver;
+  mapped.receiver = r.traced() ? Receiver::traced_lens(r.aperture_radius_m(), r.focal_length_m(), rectangle)
+                               : Receiver::focal_plane(r.aperture_radius_m(), r.focal_length_m(), rectangle);
   return mapped;
 }
 
@@ -74,8 +76,7 @@ FocalMapResult map_paths(const PstProblem& mapped, const PstOptions& options, co
     for (std::size_t chunk = range.begin(); chunk != range.end(); ++chunk) {
       ChunkTally& ct = chunks[chunk];
       ct.power_w.assign(pixels, 0.0);
-      const ForwardScoreHook hook = [&](const Eigen::Vector3d& d, double score, int order) {
-        const Eigen::Vector2d m = receiver.landing_point_m(d);
+      const ForwardScoreHook hook = [&](const Eigen::Vector2d& m, double score, int order) {
         // Scores are detected (inside the rectangle) by construction; clamp rounding at the edges.
         const int col = std::clamp(static_cast<int>(std::floor((m.x() + hx) / px_w)), 0, spec.cols - 1);
         const int row = std::clamp(static_cast<int>(std::floor((hy - m.y()) / px_h)), 0, spec.rows - 1);

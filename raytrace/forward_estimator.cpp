@@ -13,30 +13,23 @@
 #include "core/interrupt.h"
 #include "core/units.h"
 #include "core/work_share.h"
+#include "raytrace/forward_path.h"
 #include "raytrace/scatter_frame.h"
 #include "raytrace/tally_reduce.h"
 
 namespace stray::raytrace {
 namespace {
 
-struct PathContext {
-  const PstProblem& problem;
-  const PstOptions& options;
-  bool nee;
-  bool mis;
-  double score_scale;  // disk area / averaging area
-  const ForwardScoreHook* hook = nullptr;  // optional: told of every score with its crossing direction
-};
+}  // namespace
 
-// Trace one path starting with `ray` (sampled on its source disk) and fold its scores into the
-// block tally.
-void trace_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
+// The exit and ideal-lens receivers: a path ends where it crosses the aperture disk.
+void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
   const Scene& scene = *c.problem.scene;
   const Receiver& receiver = c.problem.receiver;
   PathScore score;
   auto add = [&](double value, int order, int part, const Eigen::Vector3d& direction) {
     const double v = value * c.score_scale;
-    if (c.hook) (*c.hook)(direction, v, order);
+    if (c.hook) (*c.hook)(receiver.landing_point_m(direction), v, order);
     if (order == 0) {
       score.direct += v;
     } else {
@@ -44,6 +37,7 @@ void trace_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
       tally.by_part[static_cast<std::size_t>(part)] += v;
     }
     tally.by_order[static_cast<std::size_t>(order)] += v;
+    tally.by_mechanism[static_cast<std::size_t>(order == 0 ? Mechanism::direct : Mechanism::baffle)] += v;
   };
 
   double throughput = 1.0;
@@ -142,6 +136,8 @@ void trace_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
   }
   tally.add_path(score);
 }
+
+namespace {
 
 // The bounding cylinder of the scene (axis along z), for source disks that are cheap to build per
 // path (MixtureSources below), unlike CollimatedSource's own constructor, which projects every

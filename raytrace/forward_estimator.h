@@ -66,9 +66,10 @@ class MixtureSource {
 // For tallies beyond PST (raytrace/focal_map.h): trace paths [first_path, last_path) of `source`
 // exactly as estimate_forward with next-event estimation does (path i uses Rng(seed, stream, i);
 // estimate_forward's stream is the angle index), folding them into `tally`, and tell `hook` (may be
-// null) of every score: the direction in which the scored light crosses the receiver (the path's
-// segment, or the NEE connection) and the score in PST units (already × disk area/averaging area).
-using ForwardScoreHook = std::function<void(const Eigen::Vector3d& direction, double score, int order)>;
+// null) of every score: where the scored light lands on the focal plane (metres; the ideal lens's
+// image of the direction in which it crosses the lens — the path's segment, or the NEE connection —
+// or the traced lens's detector point) and the score in PST units (already × disk area/averaging area).
+using ForwardScoreHook = std::function<void(const Eigen::Vector2d& landing_m, double score, int order)>;
 void trace_forward_paths(const PstProblem& problem, const CollimatedSource& source, std::uint64_t stream,
                          std::uint64_t first_path, std::uint64_t last_path, const PstOptions& options,
                          Tally& tally, const ForwardScoreHook* hook);

@@ -7,6 +7,7 @@
 // (raytrace/adjoint_estimator.h) share Scene, ScatterModel, Receiver and Tally unchanged.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct PstProblem {
   const Scene* scene = nullptr;
   std::vector<ScatterModel> materials;  // one per scene part, in part order
   Receiver receiver = Receiver::exit_aperture(1.0);
+  // Parts from this index on belong to the lens (its mechanical mesh parts, appended after the
+  // baffle's, and the optical surfaces): a scatter there is "optics_scatter" in by_mechanism.
+  std::size_t first_lens_part = std::numeric_limits<std::size_t>::max();
 };
 
 enum class PstMethod {

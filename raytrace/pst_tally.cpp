@@ -38,6 +38,7 @@ void Tally::merge(const Tally& o) {
   scattered_sum_sq += o.scattered_sum_sq;
   for (std::size_t k = 0; k < by_order.size(); ++k) by_order[k] += o.by_order[k];
   for (std::size_t k = 0; k < by_part.size(); ++k) by_part[k] += o.by_part[k];
+  for (std::size_t k = 0; k < by_mechanism.size(); ++k) by_mechanism[k] += o.by_mechanism[k];
   energy.merge(o.energy);
 }
 
@@ -65,6 +66,7 @@ PstPoint finalize(const Tally& t, double theta_deg, double psi_deg, const std::v
   for (double v : t.by_order) p.by_order.push_back(v / n);
   for (std::size_t k = 0; k < t.by_part.size() && k < part_names.size(); ++k)
     p.by_part.emplace_back(part_names[k], t.by_part[k] / n);
+  for (std::size_t k = 0; k < t.by_mechanism.size(); ++k) p.by_mechanism[k] = t.by_mechanism[k] / n;
   p.truncated_fraction = t.energy.injected > 0 ? t.energy.truncated / t.energy.injected : 0.0;
   p.energy = t.energy;
   return p;

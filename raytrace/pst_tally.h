@@ -7,6 +7,7 @@
 // and an energy ledger (what happened to the injected power). Mean, 1σ standard error and relative
 // error are computed in one place (finalize). Tallies of blocks of paths are merged with merge()
 // in a fixed block order by the caller, so the result does not depend on the thread count.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -26,6 +27,14 @@ struct EnergyLedger {
   double imbalance() const { return injected - (absorbed + escaped + received + truncated - roulette); }
 };
 
+// The mechanism of a score on a focal receiver (docs/cli.md `by_mechanism`): direct (no event but
+// refraction), baffle (scatter on mesh parts only, no reflection on an optical surface), optics
+// scatter (at least one scatter on an optical surface or on the lens's own mechanical parts: its
+// edges, mounts, stop and barrel), ghost (a Fresnel, total internal or detector reflection and no
+// optics scatter).
+enum class Mechanism { direct = 0, baffle = 1, optics_scatter = 2, ghost = 3 };
+inline constexpr std::array<const char*, 4> kMechanismNames{"direct", "baffle", "optics_scatter", "ghost"};
+
 // One path's scores, collected while it is traced and folded into a Tally when it ends.
 struct PathScore {
   double direct = 0.0;
@@ -42,6 +51,7 @@ struct Tally {
   double scattered_sum = 0.0, scattered_sum_sq = 0.0;
   std::vector<double> by_order;  // Σ scores of paths' pieces with exactly k scatter events
   std::vector<double> by_part;   // Σ scattered scores by part of the last scatter
+  std::array<double, 4> by_mechanism{};  // Σ scores by Mechanism
   EnergyLedger energy;
 
   void add_path(const PathScore& s);
@@ -62,6 +72,7 @@ struct PstPoint {
   Estimate pst, direct, scattered;
   std::vector<double> by_order;                           // PST carried by exactly k scatter events
   std::vector<std::pair<std::string, double>> by_part;    // PST by part of the last scatter
+  std::array<double, 4> by_mechanism{};                   // PST by Mechanism (sums to pst)
   double truncated_fraction = 0.0;  // fraction of the injected power still travelling at the order cut
   std::uint64_t paths = 0;
   EnergyLedger energy;

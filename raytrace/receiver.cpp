@@ -26,6 +26,12 @@ Receiver Receiver::focal_plane(double radius_m, double focal_length_m, const geo
   return r;
 }
 
+Receiver Receiver::traced_lens(double radius_m, double efl_m, const geometry::FocalMask& mask) {
+  Receiver r = focal_plane(radius_m, efl_m, mask);
+  r.kind_ = Kind::lens;
+  return r;
+}
+
 double Receiver::averaging_area_m2() const {
   return kind_ == Kind::exit ? kPi * radius_m_ * radius_m_ : mask_.area_m2();
 }
@@ -38,7 +44,7 @@ Receiver::Crossing Receiver::cross(const Eigen::Vector3d& o, const Eigen::Vector
   const double x = o.x() + t * d.x(), y = o.y() + t * d.y();
   if (x * x + y * y > radius_m_ * radius_m_) return c;
   c.through_aperture = true;
-  if (kind_ == Kind::exit) {
+  if (kind_ != Kind::focal) {
     c.detected = true;
   } else {
     const Eigen::Vector2d m = landing_point_m(d);
@@ -50,7 +56,7 @@ Receiver::Crossing Receiver::cross(const Eigen::Vector3d& o, const Eigen::Vector
 Receiver::Connection Receiver::sample_connection(const Eigen::Vector3d& p, Rng& rng) const {
   Connection c;
   if (!(p.z() > 0)) return c;
-  if (kind_ == Kind::exit) {
+  if (kind_ != Kind::focal) {
     // Uniform point on the disk.
     const double r = radius_m_ * std::sqrt(rng.uniform());
     const double phi = 2 * kPi * rng.uniform();
@@ -85,7 +91,7 @@ double Receiver::connection_pdf(const Eigen::Vector3d& p, const Eigen::Vector3d&
   const double x = p.x() + t * d.x(), y = p.y() + t * d.y();
   if (x * x + y * y > radius_m_ * radius_m_) return 0.0;
   const double cos_r = -d.z();
-  if (kind_ == Kind::exit) return t * t / (cos_r * kPi * radius_m_ * radius_m_);
+  if (kind_ != Kind::focal) return t * t / (cos_r * kPi * radius_m_ * radius_m_);
   const Eigen::Vector2d m = landing_point_m(d);
   if (!mask_.transmits(m.x(), m.y())) return 0.0;
   return focal_length_m_ * focal_length_m_ / (mask_.area_m2() * cos_r * cos_r * cos_r);

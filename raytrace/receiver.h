@@ -7,6 +7,10 @@
 //           lands on the focal plane z = −f at (f·d_x/(−d_z), f·d_y/(−d_z)) and reaches the
 //           detector when the FocalMask transmits there; E_out is the mean irradiance over the
 //           mask's transmitting area.
+//  - lens:  a traced lens (raytrace/traced_lens.h) behind the exit disk: the detector is the lens's
+//           detector plane in the scene and the mask applies at the traced landing point. cross()
+//           and sample_connection() are the exit disk's (next-event estimation aims at the disk;
+//           the specular chain through the lens is then traced), averaging_area_m2() is the mask's.
 // PST = P_received / (E_in · averaging_area_m2()).
 //
 // Next-event estimation from a surface point p: `sample_connection` picks a direction towards the
@@ -26,13 +30,17 @@ namespace stray::raytrace {
 
 class Receiver {
  public:
-  enum class Kind { exit, focal };
+  enum class Kind { exit, focal, lens };
 
   static Receiver exit_aperture(double radius_m);
   static Receiver focal_plane(double radius_m, double focal_length_m, const geometry::FocalMask& mask);
+  // The traced lens's detector with `mask` (in detector-plane metres, scaled to the lens's EFL);
+  // radius_m is the exit disk that next-event estimation aims at.
+  static Receiver traced_lens(double radius_m, double efl_m, const geometry::FocalMask& mask);
 
   Kind kind() const { return kind_; }
   const char* name() const { return kind_ == Kind::exit ? "exit" : "focal"; }
+  bool traced() const { return kind_ == Kind::lens; }
   double aperture_radius_m() const { return radius_m_; }
   double focal_length_m() const { return focal_length_m_; }
   const geometry::FocalMask& mask() const { return mask_; }

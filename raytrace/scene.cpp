@@ -36,6 +36,74 @@ struct PartGeometry {
   std::vector<Eigen::Vector3d> v0, normal;  // per triangle: first vertex and unit normal (double)
 };
 
+// The intersect context extended with the double-precision rays (Embree's documented pattern: the
+// RTCIntersectContext first, cast back in the callbacks). rays[RTCRay::id] is the double ray of an
+// Embree ray; the exact distance of the last accepted optical hit is left in optical_distance.
+struct DoubleContext {
+  RTCIntersectContext base;
+  const Ray* rays = nullptr;  // null (raw benchmark calls): the callbacks use the float ray
+  double optical_distance = 0.0;
+};
+
+Ray ray_from_float(RTCRayN* ray, unsigned n, unsigned i) {
+  Ray r;
+  r.origin_m = Eigen::Vector3d(RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i));
+  r.direction = Eigen::Vector3d(RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)).normalized();
+  r.tnear_m = RTCRayN_tnear(ray, n, i);
+  r.tfar_m = RTCRayN_tfar(ray, n, i);
+  return r;
+}
+
+void optical_bounds(const RTCBoundsFunctionArguments* args) {
+  const auto* s = static_cast<const OpticalSurface*>(args->geometryUserPtr);
+  double z0 = 0.0, z1 = 0.0;
+  s->z_range(z0, z1);
+  const double r = s->radius_m * (1.0 + 1e-6) + 1e-9;
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = static_cast<float>(-r), b->lower_y = static_cast<float>(-r), b->lower_z = static_cast<float>(z0);
+  b->upper_x = static_cast<float>(r), b->upper_y = static_cast<float>(r), b->upper_z = static_cast<float>(z1);
+  // float rounding outwards
+  b->lower_x = std::nextafter(b->lower_x, -INFINITY), b->lower_y = std::nextafter(b->lower_y, -INFINITY);
+  b->lower_z = std::nextafter(b->lower_z, -INFINITY), b->upper_x = std::nextafter(b->upper_x, INFINITY);
+  b->upper_y = std::nextafter(b->upper_y, INFINITY), b->upper_z = std::nextafter(b->upper_z, INFINITY);
+}
+
+void optical_intersect(const RTCIntersectFunctionNArguments* args) {
+  const auto* s = static_cast<const OpticalSurface*>(args->geometryUserPtr);
+  auto* ctx = reinterpret_cast<DoubleContext*>(args->context);
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const Ray r = ctx->rays ? ctx->rays[RTCRayN_id(ray, args->N, i)] : ray_from_float(ray, args->N, i);
+    const double tfar = std::min(r.tfar_m, static_cast<double>(RTCRayN_tfar(ray, args->N, i)));
+    const auto t = intersect_optical(*s, r.origin_m, r.direction, r.tnear_m, tfar);
+    if (!t) continue;
+    RTCRayN_tfar(ray, args->N, i) = static_cast<float>(*t);
+    const Eigen::Vector3d n = s->normal_up(r.origin_m + *t * r.direction);
+    RTCHitN_Ng_x(hit, args->N, i) = static_cast<float>(n.x());
+    RTCHitN_Ng_y(hit, args->N, i) = static_cast<float>(n.y());
+    RTCHitN_Ng_z(hit, args->N, i) = static_cast<float>(n.z());
+    RTCHitN_u(hit, args->N, i) = 0.0f;
+    RTCHitN_v(hit, args->N, i) = 0.0f;
+    RTCHitN_primID(hit, args->N, i) = args->primID;
+    RTCHitN_geomID(hit, args->N, i) = args->geomID;
+    RTCHitN_instID(hit, args->N, i, 0) = RTC_INVALID_GEOMETRY_ID;
+    ctx->optical_distance = *t;
+  }
+}
+
+void optical_occluded(const RTCOccludedFunctionNArguments* args) {
+  const auto* s = static_cast<const OpticalSurface*>(args->geometryUserPtr);
+  const auto* ctx = reinterpret_cast<const DoubleContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const Ray r = ctx->rays ? ctx->rays[RTCRayN_id(args->ray, args->N, i)] : ray_from_float(args->ray, args->N, i);
+    if (intersect_optical(*s, r.origin_m, r.direction, r.tnear_m, r.tfar_m))
+      RTCRayN_tfar(args->ray, args->N, i) = -INFINITY;
+  }
+}
+
 RTCRay to_embree(const Ray& ray) {
   RTCRay r{};
   r.org_x = static_cast<float>(ray.origin_m.x());
@@ -87,7 +155,8 @@ RawRayBatch::RawRayBatch(RawRayBatch&&) noexcept = default;
 RawRayBatch& RawRayBatch::operator=(RawRayBatch&&) noexcept = default;
 std::size_t RawRayBatch::size() const { return data_->rays.size(); }
 
-Scene::Scene(const geometry::Mesh& mesh) : impl_(std::make_unique<Impl>()) {
+Scene::Scene(const geometry::Mesh& mesh, std::vector<OpticalSurface> optical)
+    : impl_(std::make_unique<Impl>()), optical_(std::move(optical)), mesh_parts_(mesh.parts.size()) {
   Impl& m = *impl_;
   m.device = rtcNewDevice(nullptr);
   if (!m.device) throw std::runtime_error(fmt::format("Embree: cannot create device (error {})",
@@ -138,7 +207,31 @@ Scene::Scene(const geometry::Mesh& mesh) : impl_(std::make_unique<Impl>()) {
     rtcReleaseGeometry(geom);
     m.check(fmt::format("mesh part '{}'", part.name).c_str());
   }
-  if (triangles == 0) throw_input_error("mesh has no triangles");
+  if (triangles == 0 && optical_.empty()) throw_input_error("mesh has no triangles");
+  for (std::size_t k = 0; k < optical_.size(); ++k) {
+    const OpticalSurface& surface = optical_[k];
+    part_names_.push_back(surface.name);
+    RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geom, 1);
+    rtcSetGeometryUserData(geom, const_cast<OpticalSurface*>(&optical_[k]));
+    rtcSetGeometryBoundsFunction(geom, &optical_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(geom, &optical_intersect);
+    rtcSetGeometryOccludedFunction(geom, &optical_occluded);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(m.scene, geom, static_cast<unsigned>(mesh_parts_ + k));
+    rtcReleaseGeometry(geom);
+    m.check(fmt::format("optical surface '{}'", surface.name).c_str());
+    double z0 = 0, z1 = 0;
+    surface.z_range(z0, z1);
+    for (double z : {z0, z1})
+      for (double sx : {-1.0, 1.0})
+        for (double sy : {-1.0, 1.0}) {
+          const Eigen::Vector3d v(sx * surface.radius_m, sy * surface.radius_m, z);
+          lower_m_ = lower_m_.cwiseMin(v);
+          upper_m_ = upper_m_.cwiseMax(v);
+          vertices_m_.push_back(v);
+        }
+  }
   rtcCommitScene(m.scene);
   m.check("Embree scene commit");
   const double extent = (upper_m_ - lower_m_).norm();
@@ -150,17 +243,23 @@ Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 
 Hit Scene::intersect(const Ray& ray) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+  DoubleContext context;
+  rtcInitIntersectContext(&context.base);
+  context.rays = &ray;
   RTCRayHit rh;
   rh.ray = to_embree(ray);
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &context, &rh);
+  rtcIntersect1(impl_->scene, &context.base, &rh);
   Hit hit;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
   hit.part = static_cast<int>(rh.hit.geomID);
   hit.primitive = rh.hit.primID;
+  if (const OpticalSurface* surface = optical(hit.part)) {
+    hit.distance_m = context.optical_distance;
+    hit.normal = surface->normal_up(ray.origin_m + hit.distance_m * ray.direction);
+    return hit;
+  }
   const PartGeometry& g = impl_->parts[rh.hit.geomID];
   hit.normal = g.normal[rh.hit.primID];
   // Refine the float distance on the triangle's plane in double precision.
@@ -174,10 +273,11 @@ Hit Scene::intersect(const Ray& ray) const {
 }
 
 bool Scene::occluded(const Ray& ray) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+  DoubleContext context;
+  rtcInitIntersectContext(&context.base);
+  context.rays = &ray;
   RTCRay r = to_embree(ray);
-  rtcOccluded1(impl_->scene, &context, &r);
+  rtcOccluded1(impl_->scene, &context.base, &r);
   return r.tfar == -std::numeric_limits<float>::infinity();
 }
 
@@ -185,24 +285,28 @@ void Scene::occluded_batch(std::span<const Ray> rays, std::span<std::uint8_t> bl
   STRAY_CHECK(blocked.size() >= rays.size());
   thread_local std::vector<RTCRay> buffer;
   buffer.resize(rays.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) buffer[i] = to_embree(rays[i]);
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  rtcOccluded1M(impl_->scene, &context, buffer.data(), static_cast<unsigned>(buffer.size()), sizeof(RTCRay));
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    buffer[i] = to_embree(rays[i]);
+    buffer[i].id = static_cast<unsigned>(i);
+  }
+  DoubleContext context;
+  rtcInitIntersectContext(&context.base);
+  context.rays = rays.data();
+  context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded1M(impl_->scene, &context.base, buffer.data(), static_cast<unsigned>(buffer.size()), sizeof(RTCRay));
   for (std::size_t i = 0; i < rays.size(); ++i)
     blocked[i] = buffer[i].tfar == -std::numeric_limits<float>::infinity() ? 1 : 0;
 }
 
 std::size_t Scene::raw_intersect_all(RawRayBatch& batch) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+  DoubleContext context;
+  rtcInitIntersectContext(&context.base);
   std::size_t hits = 0;
   const float tfar_inf = std::numeric_limits<float>::infinity();
   for (RTCRayHit& rh : batch.data_->rays) {
     rh.ray.tfar = tfar_inf;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(impl_->scene, &context, &rh);
+    rtcIntersect1(impl_->scene, &context.base, &rh);
     hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   }
   return hits;

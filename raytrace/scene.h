@@ -9,6 +9,13 @@
 // and the device's error callback is registered before any other call, so every Embree error
 // (at build/commit or later) becomes a std::runtime_error.
 //
+// Optical surfaces (raytrace/optical_surface.h: a traced lens's refracting surfaces and its
+// detector) are Embree user geometries after the mesh parts: part index = mesh part count + k. Their
+// intersection is exact and in double precision: the double ray rides along in an extended
+// intersect context, so Embree's float ray only orders the candidates. Hit::normal of an optical
+// surface is its normal_up() at the hit point; rays leaving one start on it with tnear =
+// kOpticalTnearM (see there) rather than with the mesh offset below.
+//
 // Ray-offset policy (leaving a surface). A ray leaving a surface point p with geometric normal n
 // in direction d starts at
 //     p' = p + sign(d·n) · offset_m() · n,        offset_m() = 1e-6 · scene extent (≥ 1e-9 m)
@@ -30,6 +37,7 @@
 #include <Eigen/Core>
 
 #include "geometry/mesh.h"
+#include "raytrace/optical_surface.h"
 
 namespace stray::raytrace {
 
@@ -65,7 +73,7 @@ class RawRayBatch {
 
 class Scene {
  public:
-  explicit Scene(const geometry::Mesh& mesh);
+  explicit Scene(const geometry::Mesh& mesh, std::vector<OpticalSurface> optical = {});
   ~Scene();
   Scene(Scene&&) noexcept;
   Scene& operator=(Scene&&) noexcept;
@@ -87,6 +95,13 @@ class Scene {
   double offset_m() const { return offset_m_; }
 
   std::size_t part_count() const { return part_names_.size(); }
+  // The optical surface of `part`, or null for a mesh part.
+  const OpticalSurface* optical(int part) const {
+    const auto k = static_cast<std::size_t>(part) - mesh_parts_;
+    return part >= 0 && static_cast<std::size_t>(part) >= mesh_parts_ && k < optical_.size() ? &optical_[k] : nullptr;
+  }
+  bool has_optics() const { return !optical_.empty(); }
+  std::size_t mesh_part_count() const { return mesh_parts_; }
   const std::string& part_name(int part) const { return part_names_.at(static_cast<std::size_t>(part)); }
   const std::vector<std::string>& part_names() const { return part_names_; }
   // Axis-aligned bounds of every vertex, metres.
@@ -104,6 +119,8 @@ class Scene {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<std::string> part_names_;
+  std::vector<OpticalSurface> optical_;
+  std::size_t mesh_parts_ = 0;
   std::vector<Eigen::Vector3d> vertices_m_;
   Eigen::Vector3d lower_m_, upper_m_;
   double offset_m_ = 0.0;

@@ -10,7 +10,7 @@
 namespace stray::raytrace {
 namespace {
 
-constexpr std::size_t kScalars = 7 + 6;  // paths, 3 × (sum, sum_sq); 6 energy entries
+constexpr std::size_t kScalars = 7 + 6 + 4;  // paths, 3 × (sum, sum_sq); 6 energy entries; 4 mechanisms
 // At most this many doubles per collective (8 MB), so the extra memory stays bounded.
 constexpr std::size_t kMaxChunkDoubles = std::size_t{1} << 20;
 
@@ -19,6 +19,7 @@ double* put(const Tally& t, double* out) {
   for (double v : {t.sum, t.sum_sq, t.direct_sum, t.direct_sum_sq, t.scattered_sum, t.scattered_sum_sq}) *out++ = v;
   out = std::copy(t.by_order.begin(), t.by_order.end(), out);
   out = std::copy(t.by_part.begin(), t.by_part.end(), out);
+  out = std::copy(t.by_mechanism.begin(), t.by_mechanism.end(), out);
   const EnergyLedger& e = t.energy;
   for (double v : {e.injected, e.absorbed, e.escaped, e.received, e.truncated, e.roulette}) *out++ = v;
   return out;
@@ -30,6 +31,7 @@ const double* get(Tally& t, const double* in) {
   for (double* v : {&t.sum, &t.sum_sq, &t.direct_sum, &t.direct_sum_sq, &t.scattered_sum, &t.scattered_sum_sq}) *v = *in++;
   for (double& v : t.by_order) v = *in++;
   for (double& v : t.by_part) v = *in++;
+  for (double& v : t.by_mechanism) v = *in++;
   EnergyLedger& e = t.energy;
   for (double* v : {&e.injected, &e.absorbed, &e.escaped, &e.received, &e.truncated, &e.roulette}) *v = *in++;
   return in;

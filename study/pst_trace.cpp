@@ -6,11 +6,18 @@
 namespace stray::study {
 
 raytrace::PstProblem pst_problem(const raytrace::Scene& scene, const std::vector<raytrace::MaterialRule>& rules,
-                                 const raytrace::Receiver& receiver) {
+                                 const raytrace::Receiver& receiver, std::size_t first_lens_part) {
   raytrace::PstProblem problem;
   problem.scene = &scene;
-  problem.materials = raytrace::assign_materials(rules, scene.part_names());
+  // Mesh parts by the rules; optical surfaces (a traced lens's, raytrace/traced_lens.h) act by
+  // their own physics and take no rule.
+  const std::vector<std::string>& names = scene.part_names();
+  problem.materials = raytrace::assign_materials(
+      rules, std::vector<std::string>(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(scene.mesh_part_count())));
+  for (std::size_t i = scene.mesh_part_count(); i < scene.part_count(); ++i)
+    problem.materials.emplace_back(raytrace::AbsorberScatter{}, "optical surface");
   problem.receiver = receiver;
+  problem.first_lens_part = first_lens_part;
   return problem;
 }
 

@@ -10,6 +10,7 @@
 //     return raytrace::compute_pst(problem, dirs, method, o);
 //   });
 //   label_points(curve, angles_deg, azimuths_deg);
+#include <limits>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -20,8 +21,10 @@
 
 namespace stray::study {
 
+// first_lens_part: where a traced lens's parts begin (raytrace/pst_problem.h); none by default.
 raytrace::PstProblem pst_problem(const raytrace::Scene& scene, const std::vector<raytrace::MaterialRule>& rules,
-                                 const raytrace::Receiver& receiver);
+                                 const raytrace::Receiver& receiver,
+                                 std::size_t first_lens_part = std::numeric_limits<std::size_t>::max());
 
 // Every (θ, ψ) pair, θ outer and ψ inner, in radians.
 std::vector<raytrace::SourceDirection> source_directions(const std::vector<double>& angles_deg,

@@ -1,0 +1,45 @@
+#pragma once
+// The per-path core of the forward estimators (raytrace/forward_estimator.h), shared by the ideal
+// receivers (forward_estimator.cpp) and the traced lens (raytrace/lens_path.cpp).
+#include "core/random.h"
+#include "raytrace/forward_estimator.h"
+#include "raytrace/pst_problem.h"
+
+namespace stray::raytrace {
+
+struct PathContext {
+  const PstProblem& problem;
+  const PstOptions& options;
+  bool nee;
+  bool mis;
+  double score_scale;  // disk area / averaging area
+  const ForwardScoreHook* hook = nullptr;  // optional: told of every score with its landing point
+};
+
+// Trace one path starting with `ray` (sampled on its source disk) and fold its scores into the
+// block tally: trace_ideal_path for the exit and ideal-lens receivers, trace_lens_path for a
+// traced lens; trace_path picks by the receiver.
+void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally);
+void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally);
+inline void trace_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
+  if (c.problem.receiver.traced())
+    trace_lens_path(c, ray, rng, tally);
+  else
+    trace_ideal_path(c, ray, rng, tally);
+}
+
+// The specular chain through the optics (raytrace/lens_path.cpp): from `ray`, every refraction,
+// Fresnel or total internal reflection (raytrace/dielectric_interface.h) and detector reflection is
+// followed until the chain meets a mesh part, the detector absorbs it, it escapes, or it exceeds
+// kMaxOpticalEvents (truncated). `reflected` is set when any reflection happened.
+inline constexpr int kMaxOpticalEvents = 200;
+struct ChainEnd {
+  enum class Kind { mesh, detector, escaped, truncated } kind = Kind::escaped;
+  Hit hit;                    // Kind::mesh: the mesh hit of `ray` (left at the segment that meets it)
+  Eigen::Vector3d point;      // Kind::detector: where it is absorbed
+  bool on_mask = false;       // Kind::detector: the mask transmits there
+  bool first_crossed = false; // the chain's first segment crossed the exit disk going down
+};
+ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected);
+
+}  // namespace stray::raytrace

@@ -1,0 +1,139 @@
+#include "raytrace/traced_lens.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/units.h"
+#include "optics/lens_mechanics.h"
+#include "optics/lens_metrics.h"
+#include "optics/paraxial.h"
+
+namespace stray::raytrace {
+
+void parse_image_plane(const std::string& text, const std::string& context, TracedLensOptions& options) {
+  if (text == "file") {
+    options.image_plane = ImagePlane::file;
+  } else if (text == "paraxial") {
+    options.image_plane = ImagePlane::paraxial;
+  } else if (text == "best-focus") {
+    options.image_plane = ImagePlane::best_focus;
+  } else {
+    std::size_t used = 0;
+    double mm = 0.0;
+    try {
+      mm = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size() || !(mm > 0 && std::isfinite(mm)))
+      throw_input_error("{} '{}': give file, paraxial, best-focus or a positive distance in mm behind the last vertex",
+                        context, text);
+    options.image_plane = ImagePlane::distance;
+    options.image_distance_m = mm * kMmToM;
+  }
+}
+
+std::string image_plane_name(const TracedLensOptions& o) {
+  switch (o.image_plane) {
+    case ImagePlane::file: return "file";
+    case ImagePlane::paraxial: return "paraxial";
+    case ImagePlane::best_focus: return "best-focus";
+    case ImagePlane::distance: return fmt::format("{:g} mm", o.image_distance_m * kMToMm);
+  }
+  return "?";
+}
+
+TracedLens place_lens(const optics::Prescription& lens, const TracedLensOptions& options, double exit_radius_m) {
+  const std::string& at = lens.source.empty() ? lens.name : lens.source;
+  if (!(options.detector_reflectance >= 0.0 && options.detector_reflectance < 1.0))
+    throw_input_error("{}: detector reflectance {} outside [0, 1)", at, options.detector_reflectance);
+  if (!(options.gap_m >= 0.0 && std::isfinite(options.gap_m)))
+    throw_input_error("{}: lens gap {} mm must be ≥ 0", at, options.gap_m * kMToMm);
+  if (lens.has_mirror()) throw_input_error("{}: a catadioptric lens (a mirror surface) is not traced yet", at);
+  for (std::size_t i = 0; i < lens.surfaces.size(); ++i)
+    if (!lens.surfaces[i].semi_diameter_m)
+      throw_input_error("{}: surface {} has no semi-diameter; the traced lens needs every clear aperture "
+                        "(DIAM in a .zmx, semi_diameter_mm in a TOML lens)", at, i + 1);
+  const double wl = options.wavelength_m;
+  const optics::ParaxialResult para = optics::analyse_paraxial(lens, wl);
+  if (!(para.efl_m > 0 && std::isfinite(para.efl_m)))
+    throw_input_error("{}: EFL {:.6g} mm at {:.6g} nm; only a positive (imaging) lens can be traced", at,
+                      para.efl_m * kMToMm, wl * 1e9);
+
+  TracedLens t;
+  t.name = lens.name;
+  t.options = options;
+  t.efl_m = para.efl_m;
+  t.bfl_m = para.bfl_m;
+  t.first_vertex_z_m = optics::first_vertex_z_for_gap(lens, options.gap_m);
+
+  // The image plane along the light, from the first vertex.
+  const std::size_t last = lens.surfaces.size() - 1;
+  double image_t = lens.image_plane_z_m();
+  switch (options.image_plane) {
+    case ImagePlane::file: break;
+    case ImagePlane::paraxial: image_t = para.paraxial_image_z_m; break;
+    case ImagePlane::best_focus: image_t = para.paraxial_image_z_m + optics::best_focus(lens, wl).shift_m; break;
+    case ImagePlane::distance: image_t = lens.vertex_z_m(last) + options.image_distance_m; break;
+  }
+  t.image_defocus_m = image_t - para.paraxial_image_z_m;
+  t.detector_z_m = t.first_vertex_z_m - image_t;
+
+  const std::vector<optics::LensElement> elements = optics::lens_elements(lens);
+  double widest = exit_radius_m;
+  for (const auto& e : elements) widest = std::max(widest, e.edge_radius_m);
+  for (const auto& s : lens.surfaces) widest = std::max(widest, *s.semi_diameter_m);
+  t.barrel_radius_m = widest + options.clearance_m;
+
+  double lowest_z = 0.0;
+  for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
+    const double n_above = lens.index_before(i, wl), n_below = lens.index_after(i, wl);
+    if (n_above == n_below && lens.surfaces[i].material.kind != optics::MaterialKind::glass &&
+        (i == 0 || lens.surfaces[i - 1].material.kind != optics::MaterialKind::glass))
+      continue;  // air to air: a dummy or an air stop
+    OpticalSurface s;
+    s.kind = OpticalSurface::Kind::interface;
+    s.name = fmt::format("lens_s{}", i + 1);
+    s.shape = lens.surfaces[i];
+    s.vertex_z_m = t.first_vertex_z_m - lens.vertex_z_m(i);
+    s.radius_m = *lens.surfaces[i].semi_diameter_m;
+    const bool cemented = i > 0 && lens.surfaces[i - 1].material.kind == optics::MaterialKind::glass &&
+                          lens.surfaces[i].material.kind == optics::MaterialKind::glass;
+    if (cemented)
+      for (const auto& e : elements)
+        if (i > e.first_surface && i < e.last_surface) s.radius_m = e.edge_radius_m;
+    s.index_above = n_above;
+    s.index_below = n_below;
+    s.reflectance = lens.surfaces[i].coating_reflectance;
+    double z0 = 0, z1 = 0;
+    s.z_range(z0, z1);
+    lowest_z = std::min(lowest_z, z0);
+    t.surfaces.push_back(std::move(s));
+  }
+  if (!(t.detector_z_m < lowest_z))
+    throw_input_error("{}: the image plane ({}) at z = {:.6g} mm is not behind the lowest lens point z = {:.6g} mm",
+                      at, image_plane_name(options), t.detector_z_m * kMToMm, lowest_z * kMToMm);
+  OpticalSurface det;
+  det.kind = OpticalSurface::Kind::detector;
+  det.name = "detector";
+  det.vertex_z_m = t.detector_z_m;
+  det.radius_m = t.barrel_radius_m;
+  det.reflectance = options.detector_reflectance;
+  t.surfaces.push_back(std::move(det));
+
+  if (options.mechanics) {
+    optics::LensPlacement place;
+    place.first_vertex_z_m = t.first_vertex_z_m;
+    place.barrel_radius_m = t.barrel_radius_m;
+    place.top_z_m = 0.0;
+    place.bottom_z_m = t.detector_z_m;
+    place.top_hole_radius_m = exit_radius_m;
+    t.mechanics = optics::lens_mechanics_mesh(lens, place);
+  }
+  return t;
+}
+
+}  // namespace stray::raytrace

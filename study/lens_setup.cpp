@@ -1,0 +1,40 @@
+#include "study/lens_setup.h"
+
+#include "optics/lens_file.h"
+#include "raytrace/scene.h"
+
+namespace stray::study {
+
+LensSetup load_lens(const std::string& file, const raytrace::TracedLensOptions& options, double exit_radius_m) {
+  LensSetup s;
+  s.file = file;
+  s.prescription = optics::read_lens_file(file);
+  if (s.prescription.source.empty()) s.prescription.source = file;
+  s.lens = raytrace::place_lens(s.prescription, options, exit_radius_m);
+  return s;
+}
+
+std::vector<raytrace::MaterialRule> rules_with_lens_defaults(std::vector<raytrace::MaterialRule> rules) {
+  for (const char* pattern : {"lens_edge_*", "lens_mount_*", "stop", "barrel"}) {
+    const std::string text = std::string(pattern) + "=" + kLensPartMaterial;
+    rules.push_back(raytrace::parse_material_rule(text, "the lens's default materials"));
+  }
+  return rules;
+}
+
+FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& lens,
+                                 const std::vector<raytrace::MaterialRule>& rules) {
+  FocalScene f;
+  geometry::Mesh mesh = baffle;
+  f.first_lens_part = mesh.parts.size();
+  for (const auto& part : lens.lens.mechanics.parts) mesh.parts.push_back(part);
+  f.scene = std::make_unique<raytrace::Scene>(mesh, lens.lens.surfaces);
+  f.rules = rules_with_lens_defaults(rules);
+  return f;
+}
+
+raytrace::Receiver lens_receiver(const LensSetup& lens, double exit_radius_m, const geometry::FocalMask& mask) {
+  return raytrace::Receiver::traced_lens(exit_radius_m, lens.lens.efl_m, mask);
+}
+
+}  // namespace stray::study

@@ -1,0 +1,52 @@
+#pragma once
+// The traced lens of a run (`stray pst --lens`, `[optics] model = "lens"`): the prescription read
+// from its file (TOML or .zmx), placed behind the baffle's exit disk (raytrace/traced_lens.h), and
+// the focal scene that traces it: the baffle's mesh parts, then the lens's mechanical parts, then
+// its optical surfaces and the detector (raytrace/scene.h). The exit-aperture PST keeps the
+// baffle-only scene, so its numbers do not depend on the lens.
+//
+// Materials: the user's rules first (first match wins), then the lens's defaults for whatever they
+// leave unmatched: ground, blackened element edges and black anodised mounts, stop and barrel,
+// all Lambertian with ρ = 0.05 (kLensPartMaterial; a typical black-anodised aluminium and
+// blackened-edge figure, stated in docs/model.md §5).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/focal_mask.h"
+#include "geometry/mesh.h"
+#include "optics/prescription.h"
+#include "raytrace/material_map.h"
+#include "raytrace/pst_problem.h"
+#include "raytrace/traced_lens.h"
+
+namespace stray::study {
+
+inline constexpr const char* kLensPartMaterial = "lambertian:0.05";
+
+struct LensSetup {
+  std::string file;
+  optics::Prescription prescription;
+  raytrace::TracedLens lens;
+};
+
+// InputError naming the file for an unreadable or untraceable lens.
+LensSetup load_lens(const std::string& file, const raytrace::TracedLensOptions& options, double exit_radius_m);
+
+// The rules of a focal scene with the lens: `rules`, then the lens-part defaults.
+std::vector<raytrace::MaterialRule> rules_with_lens_defaults(std::vector<raytrace::MaterialRule> rules);
+
+// The baffle, the lens's mechanical parts, its optical surfaces: one Embree scene.
+struct FocalScene {
+  std::unique_ptr<raytrace::Scene> scene;
+  std::size_t first_lens_part = 0;  // = the baffle's part count
+  std::vector<raytrace::MaterialRule> rules;
+};
+FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& lens,
+                                 const std::vector<raytrace::MaterialRule>& rules);
+
+// The traced lens's receiver: the exit disk of radius exit_radius_m for next-event estimation, the
+// mask (already built at the lens's EFL) on its detector.
+raytrace::Receiver lens_receiver(const LensSetup& lens, double exit_radius_m, const geometry::FocalMask& mask);
+
+}  // namespace stray::study
