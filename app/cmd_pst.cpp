@@ -23,6 +23,7 @@
 #include "raytrace/material_map.h"
 #include "raytrace/pst_problem.h"
 #include "raytrace/scene.h"
+#include "study/lens_setup.h"
 #include "study/pst_output.h"
 #include "study/pst_trace.h"
 #include "study/range_parse.h"
@@ -50,6 +51,9 @@ struct PstOptionsCli {
   int max_order = 6;
   bool json = false;
   std::optional<double> field_edge_deg, exclusion_deg;  // --plot markers (field edge default: from the field)
+  // The traced lens (--lens) and its placement.
+  std::string lens, image_plane = "file";
+  double wavelength_nm = 550.0, detector_reflectance = 0.03, lens_gap_mm = 1.0;
 };
 
 // Everything one trace needs, from the flags alone (--baffle) or from a scenario with the flags
@@ -66,7 +70,34 @@ struct PstJob {
   std::uint64_t rays = 0;
   int max_order = 0;
   double aperture_radius_mm = 0.0, focal_length_mm = 0.0;
+  std::optional<study::LensSetup> lens;  // --lens / optics.model = "lens": the traced lens
 };
+
+// The traced lens's options from the flags, over `base` (the defaults or the scenario's).
+raytrace::TracedLensOptions lens_options(const PstOptionsCli& o, const std::function<bool(const char*)>& given,
+                                         raytrace::TracedLensOptions base) {
+  if (given("--wavelength-nm")) {
+    if (!(o.wavelength_nm >= 200 && o.wavelength_nm <= 20000))
+      throw_input_error("--wavelength-nm {}: outside 200 … 20000 nm", o.wavelength_nm);
+    base.wavelength_m = o.wavelength_nm * 1e-9;
+  }
+  if (given("--detector-reflectance")) {
+    if (!(o.detector_reflectance >= 0 && o.detector_reflectance < 1))
+      throw_input_error("--detector-reflectance {}: outside [0, 1)", o.detector_reflectance);
+    base.detector_reflectance = o.detector_reflectance;
+  }
+  if (given("--lens-gap-mm")) {
+    if (!(o.lens_gap_mm >= 0 && std::isfinite(o.lens_gap_mm))) throw_input_error("--lens-gap-mm {}: must be ≥ 0", o.lens_gap_mm);
+    base.gap_m = o.lens_gap_mm * kMmToM;
+  }
+  if (given("--image-plane")) raytrace::parse_image_plane(o.image_plane, "--image-plane", base);
+  return base;
+}
+
+void refuse_lens_flags_without_lens(const std::function<bool(const char*)>& given) {
+  for (const char* flag : {"--wavelength-nm", "--image-plane", "--detector-reflectance", "--lens-gap-mm"})
+    if (given(flag)) throw_input_error("{}: applies to a traced lens only (give --lens FILE, or a scenario with optics.model = \"lens\")", flag);
+}
 
 raytrace::PstMethod parse_method(const std::string& name) {
   if (name == "forward-analog") return raytrace::PstMethod::forward_analog;
@@ -76,12 +107,14 @@ raytrace::PstMethod parse_method(const std::string& name) {
 
 // The receiver of `kind` (exit|focal) with the focal-plane `mask` (already built at f).
 raytrace::Receiver make_receiver(const std::string& kind, const std::string& mask_name, bool mask_given,
-                                 const geometry::FocalMask& mask, double aperture_radius_mm, double focal_length_mm) {
+                                 const geometry::FocalMask& mask, double aperture_radius_mm, double focal_length_mm,
+                                 const std::optional<study::LensSetup>& lens) {
   const double r_m = aperture_radius_mm * kMmToM;
   if (kind == "exit") {
     if (mask_given && mask_name != "none") throw_input_error("--mask {}: a mask needs --receiver focal", mask_name);
     return raytrace::Receiver::exit_aperture(r_m);
   }
+  if (lens) return study::lens_receiver(*lens, r_m, mask);
   return raytrace::Receiver::focal_plane(r_m, focal_length_mm * kMmToM, mask);
 }
 
@@ -93,7 +126,7 @@ void check_optics(double aperture_radius_mm, double focal_length_mm) {
 }
 
 // --baffle FILE: every input from the flags and their defaults.
-PstJob job_from_flags(const PstOptionsCli& o) {
+PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const char*)>& given) {
   PstJob job;
   job.mesh_label = o.baffle;
   job.method = parse_method(o.method);
@@ -108,7 +141,16 @@ PstJob job_from_flags(const PstOptionsCli& o) {
     throw_input_error("--material: no material rule given; map every part, e.g. --material '*=lambertian:0.04'");
   for (const auto& m : o.materials) job.rules.push_back(raytrace::parse_material_rule(m, "--material"));
   check_optics(o.aperture_radius_mm, o.focal_length_mm);
-  const double f_m = o.focal_length_mm * kMmToM;
+  if (!o.lens.empty()) {
+    if (o.receiver != "focal") throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens);
+    if (given("--focal-length-mm"))
+      throw_input_error("--focal-length-mm: the traced lens (--lens {}) has its own EFL; drop the flag", o.lens);
+    job.lens = study::load_lens(o.lens, lens_options(o, given, {}), o.aperture_radius_mm * kMmToM);
+    job.focal_length_mm = job.lens->lens.efl_m * kMToMm;
+  } else {
+    refuse_lens_flags_without_lens(given);
+  }
+  const double f_m = job.focal_length_mm * kMmToM;
   const geometry::FocalMask rectangle = geometry::FocalMask::rectangle(
       f_m * std::tan(deg_to_rad(kFieldXDeg / 2)), f_m * std::tan(deg_to_rad(kFieldYDeg / 2)));
   geometry::FocalMask mask = rectangle;
@@ -125,7 +167,7 @@ PstJob job_from_flags(const PstOptionsCli& o) {
                                                                    shape.length_rad, shape.spacing_rad);
     mask = geometry::FocalMask::nslit(shape, f_m);
   }
-  job.receiver = make_receiver(o.receiver, o.mask, true, mask, o.aperture_radius_mm, o.focal_length_mm);
+  job.receiver = make_receiver(o.receiver, o.mask, true, mask, o.aperture_radius_mm, job.focal_length_mm, job.lens);
   job.field = o.receiver == "focal" ? mask : rectangle;
   job.field_focal_length_m = f_m;
   job.mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
@@ -149,8 +191,25 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   job.rays = given("--rays") ? o.rays : setup.pst_options.paths_per_angle;
   job.max_order = given("--max-order") ? o.max_order : setup.pst_options.max_order;
   job.aperture_radius_mm = given("--aperture-radius-mm") ? o.aperture_radius_mm : scenario.number("optics.aperture_radius_mm");
-  job.focal_length_mm = given("--focal-length-mm") ? o.focal_length_mm : scenario.number("optics.focal_length_mm");
+  job.focal_length_mm = given("--focal-length-mm") ? o.focal_length_mm : setup.focal_length_m * kMToMm;
   check_optics(job.aperture_radius_mm, job.focal_length_mm);
+  // The traced lens: --lens, or the scenario's (optics.model = "lens"), with the flags over its keys.
+  const std::string lens_file = given("--lens") ? o.lens : setup.lens ? setup.lens->file : std::string();
+  if (!lens_file.empty() && o.receiver == "focal") {
+    if (given("--focal-length-mm"))
+      throw_input_error("--focal-length-mm: the traced lens ({}) has its own EFL; drop the flag", lens_file);
+    const bool same = setup.lens && !given("--lens") && !given("--wavelength-nm") && !given("--image-plane") &&
+                      !given("--detector-reflectance") && !given("--lens-gap-mm") && !given("--aperture-radius-mm");
+    job.lens = same ? *setup.lens
+                    : study::load_lens(lens_file, lens_options(o, given, setup.lens ? setup.lens->lens.options
+                                                                                     : raytrace::TracedLensOptions{}),
+                                       job.aperture_radius_mm * kMmToM);
+    job.focal_length_mm = job.lens->lens.efl_m * kMToMm;
+  } else if (given("--lens")) {
+    throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens);
+  } else if (!setup.lens) {
+    refuse_lens_flags_without_lens(given);
+  }
   if (given("--material")) {
     for (const auto& m : o.materials) job.rules.push_back(raytrace::parse_material_rule(m, "--material"));
   } else {
@@ -168,7 +227,8 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   const geometry::FocalMask rectangle = study::scenario_field_rectangle(scenario, f_m);
   const geometry::FocalMask mask =
       mask_name == "nslit" ? geometry::FocalMask::nslit(study::scenario_slit_shape(scenario, width_rad), f_m) : rectangle;
-  job.receiver = make_receiver(o.receiver, mask_name, given("--mask"), mask, job.aperture_radius_mm, job.focal_length_mm);
+  job.receiver = make_receiver(o.receiver, mask_name, given("--mask"), mask, job.aperture_radius_mm, job.focal_length_mm,
+                               job.lens);
   job.field = o.receiver == "focal" ? mask : rectangle;
   job.field_focal_length_m = f_m;
   return job;
@@ -194,7 +254,24 @@ nlohmann::json json_of(const raytrace::PstCurve& curve, const PstJob& job, const
     j["scenario"] = scenario;
     j["baffle"] = job.mesh_label;
   }
-  if (job.receiver.kind() == raytrace::Receiver::Kind::focal) {
+  if (job.lens) {
+    const raytrace::TracedLens& l = job.lens->lens;
+    nlohmann::json traced = nlohmann::json::array();
+    for (const auto& surface : l.surfaces) traced.push_back(surface.name);
+    j["lens"] = {{"file", job.lens->file},
+                 {"name", l.name},
+                 {"wavelength_nm", l.options.wavelength_m * 1e9},
+                 {"efl_mm", l.efl_m * kMToMm},
+                 {"bfl_mm", l.bfl_m * kMToMm},
+                 {"image_plane", raytrace::image_plane_name(l.options)},
+                 {"image_defocus_mm", l.image_defocus_m * kMToMm},
+                 {"first_vertex_z_mm", l.first_vertex_z_m * kMToMm},
+                 {"detector_z_mm", l.detector_z_m * kMToMm},
+                 {"detector_reflectance", l.options.detector_reflectance},
+                 {"barrel_radius_mm", l.barrel_radius_m * kMToMm},
+                 {"traced_surfaces", traced}};
+  }
+  if (job.receiver.kind() != raytrace::Receiver::Kind::exit) {
     j["focal_length_mm"] = job.focal_length_mm;
     j["mask"] = job.receiver.mask().describe();
     j["mask_area_mm2"] = job.receiver.mask().area_m2() * 1e6;
@@ -241,12 +318,19 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
     if (out_ext != ".csv" && out_ext != ".json")
       throw_input_error("--out {}: unknown output format '{}' (use .csv or .json)", o.out, out_ext);
   }
-  const PstJob job = o.scenario.empty() ? job_from_flags(o) : job_from_scenario(o, given, global.seed);
+  const PstJob job = o.scenario.empty() ? job_from_flags(o, given) : job_from_scenario(o, given, global.seed);
   for (double a : job.angles_deg)
     if (a < 0 || a > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", a);
-  const raytrace::Scene scene(job.mesh);
-  const raytrace::PstProblem problem = study::pst_problem(scene, job.rules, job.receiver);
-  if (job.receiver.aperture_radius_m() > 0 && (scene.upper_m().z() <= 0 || scene.lower_m().z() < -1e-6))
+  // With a traced lens: one scene of the baffle, the lens's mechanical parts and optical surfaces.
+  std::optional<study::FocalScene> lens_scene;
+  if (job.lens) lens_scene = study::focal_scene_with_lens(job.mesh, *job.lens, job.rules);
+  std::optional<raytrace::Scene> baffle_scene;
+  if (!lens_scene) baffle_scene.emplace(job.mesh);
+  const raytrace::Scene& scene = lens_scene ? *lens_scene->scene : *baffle_scene;
+  const raytrace::PstProblem problem =
+      lens_scene ? study::pst_problem(scene, lens_scene->rules, job.receiver, lens_scene->first_lens_part)
+                 : study::pst_problem(scene, job.rules, job.receiver);
+  if (!lens_scene && (scene.upper_m().z() <= 0 || scene.lower_m().z() < -1e-6))
     log_warn("{}: mesh spans z = {:.4g} … {:.4g} mm; the sensor frame expects the baffle over 0 ≤ z ≤ L",
              job.mesh_label, scene.lower_m().z() * kMToMm, scene.upper_m().z() * kMToMm);
 
@@ -349,6 +433,22 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--field-edge-deg", o->field_edge_deg,
                   "--plot: off-axis angle of the field edge marker, deg (default: edge of the field/mask along psi)");
   cmd->add_option("--exclusion-deg", o->exclusion_deg, "--plot: mark this exclusion angle, deg (default: not drawn)");
+  cmd->add_option("--lens", o->lens,
+                  "Trace this lens prescription (TOML lens file or Zemax .zmx, docs/cli.md) behind the exit disk instead of "
+                  "the ideal lens (--receiver focal): exact refraction, Fresnel ghosts, its edges and barrel as parts "
+                  "(lens_edge_K, lens_mount_K, stop, barrel; default material lambertian:0.05 unless a --material rule "
+                  "matches them); the mask scales with its EFL");
+  cmd->add_option("--wavelength-nm", o->wavelength_nm, "Wavelength of the traced lens, nm (glass indices and Fresnel)")
+      ->capture_default_str();
+  cmd->add_option("--image-plane", o->image_plane,
+                  "Detector plane of the traced lens: file (the lens file's last thickness), paraxial, best-focus, or a "
+                  "distance in mm behind the last vertex")
+      ->capture_default_str();
+  cmd->add_option("--detector-reflectance", o->detector_reflectance,
+                  "Specular reflectance of the detector (detector → lens → detector ghosts)")
+      ->capture_default_str();
+  cmd->add_option("--lens-gap-mm", o->lens_gap_mm, "Gap from the exit plane z = 0 to the first lens surface, mm")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->callback([o, cmd, &global] {
     run_pst(*o, [cmd](const char* flag) { return cmd->count(flag) > 0; }, global);

@@ -76,10 +76,18 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   for (std::size_t j = 0; j < n_dirs; ++j) towards[j] = directions[j].towards_source();
 
   // Direct light (order 0): forward paths cut at the first surface.
+  // Through a traced lens the forward pass also takes every path whose first scatter is reached
+  // through the optics (refracted or reflected on the way: a shadow ray from such a vertex meets a
+  // lens surface, so the adjoint cannot connect it), with next-event estimation; paths whose first
+  // scatter is lit directly are left to the adjoint. The two sets are disjoint and complete.
   PstOptions direct_options = options;
-  direct_options.max_order = 0;
   direct_options.progress = nullptr;
-  const PstCurve direct = estimate_forward(problem, directions, direct_options, false);
+  if (receiver.traced()) {
+    direct_options.first_scatter_through_optics_only = true;
+  } else {
+    direct_options.max_order = 0;
+  }
+  const PstCurve direct = estimate_forward(problem, directions, direct_options, receiver.traced());
 
   // Scattered light: adjoint paths, block tallies of n_dirs each (tally of direction j in block b
   // at b·n_dirs + j). Under MPI this rank traces only the blocks it owns (core/work_share.h).
@@ -169,9 +177,12 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
     // Combine with the forward direct part (independent estimates: variances add).
     const PstPoint& d = direct.points[j];
     point.direct = d.direct;
+    point.scattered.mean += d.scattered.mean;  // zero but through a traced lens
+    point.scattered.std_error = std::hypot(point.scattered.std_error, d.scattered.std_error);
     point.by_order[0] = d.direct.mean;
-    point.by_mechanism[static_cast<std::size_t>(Mechanism::direct)] = d.by_mechanism[static_cast<std::size_t>(Mechanism::direct)];
-    point.by_mechanism[static_cast<std::size_t>(Mechanism::ghost)] += d.by_mechanism[static_cast<std::size_t>(Mechanism::ghost)];
+    for (std::size_t k = 1; k < point.by_order.size() && k < d.by_order.size(); ++k) point.by_order[k] += d.by_order[k];
+    for (std::size_t k = 0; k < point.by_part.size(); ++k) point.by_part[k].second += d.by_part[k].second;
+    for (std::size_t k = 0; k < point.by_mechanism.size(); ++k) point.by_mechanism[k] += d.by_mechanism[k];
     point.pst.mean = d.direct.mean + point.scattered.mean;
     point.pst.std_error = std::hypot(d.direct.std_error, point.scattered.std_error);
     point.energy = d.energy;

@@ -13,7 +13,12 @@
 // The scattered part comes from the adjoint paths; the direct part (order 0) from a forward pass
 // limited to order 0 (one ray per path). Paths whose vertex nearest the source is a mirror are
 // not sampled (a delta lobe never connects to a point source): use the forward method for mirror
-// parts. Each path uses Rng(seed, kAdjointStream, path index); blocks merge in a fixed order.
+// parts. Through a traced lens the adjoint path refracts and reflects through the optics (the same
+// Fresnel roulette, raytrace/dielectric_interface.h) and starts on the detector mask (a uniform
+// point, a cosine-weighted direction up, W0 = π(1 − R_det)); a vertex lit only through the lens
+// (a shadow ray to the source meets a lens surface) cannot be connected, so the forward pass there
+// also traces, with next-event estimation, every path whose first scatter is reached through the
+// optics (and only those): the two estimates are disjoint, complete and added. Each path uses Rng(seed, kAdjointStream, path index); blocks merge in a fixed order.
 #include <span>
 
 #include "raytrace/pst_problem.h"

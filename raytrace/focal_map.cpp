@@ -45,7 +45,7 @@ PstProblem map_problem(const PstProblem& problem, const FocalMapSpec& spec) {
   PstProblem mapped = problem;
   const geometry::FocalMask rectangle = geometry::FocalMask::rectangle(spec.width_m / 2, spec.height_m / 2);
   const Receiver& r = problem.receiver;
-  mapped.receiver = r.traced() ? Receiver::traced_lens(r.aperture_radius_m(), r.focal_length_m(), rectangle)
+  mapped.receiver = r.traced() ? Receiver::traced_lens(r.aperture_radius_m(), r.focal_length_m(), rectangle, r.lens())
                                : Receiver::focal_plane(r.aperture_radius_m(), r.focal_length_m(), rectangle);
   return mapped;
 }

@@ -32,13 +32,18 @@ inline void trace_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
 // Fresnel or total internal reflection (raytrace/dielectric_interface.h) and detector reflection is
 // followed until the chain meets a mesh part, the detector absorbs it, it escapes, or it exceeds
 // kMaxOpticalEvents (truncated). `reflected` is set when any reflection happened.
+// Both receiver-side next-event techniques of lens_path.cpp are recognised on a chain's first
+// segment: first_part (the lens's first surface) and first_on_detector.
 inline constexpr int kMaxOpticalEvents = 200;
 struct ChainEnd {
   enum class Kind { mesh, detector, escaped, truncated } kind = Kind::escaped;
   Hit hit;                    // Kind::mesh: the mesh hit of `ray` (left at the segment that meets it)
   Eigen::Vector3d point;      // Kind::detector: where it is absorbed
   bool on_mask = false;       // Kind::detector: the mask transmits there
-  bool first_crossed = false; // the chain's first segment crossed the exit disk going down
+  int first_part = -1;         // the part the chain's first segment met (-1: none), and where
+  double first_distance_m = 0.0;
+  bool first_on_detector = false;  // the chain's first segment ended on the detector, absorbed there
+  int events = 0;                  // Kind::mesh: optical events on the way
 };
 ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected);
 

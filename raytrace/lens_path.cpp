@@ -4,14 +4,18 @@
 // the detector, raytrace/dielectric_interface.h; no weight change: the Fresnel choice is a roulette)
 // joined at mesh vertices (baffle and lens mechanical parts) where the scatter models act as in the
 // ideal-lens path. A chain that the detector absorbs inside the mask scores the path's throughput.
-// Next-event estimation at a non-specular vertex above the exit plane aims at a uniform point of the
-// exit disk (receiver.sample_connection) and follows that connection's own specular chain through
-// the lens; it scores when that chain is absorbed inside the mask. A BSDF-sampled chain whose first
-// segment crosses the exit disk is the same light: the two share it by the balance heuristic (MIS),
-// or, NEE only, the BSDF chain does not score. Chains that do not start with such a crossing (from a
-// vertex below the exit plane, or via a baffle mirror) are not sampled by NEE and score in full.
+// Next-event estimation at a non-specular vertex aims at a point of the lens's first surface (uniform
+// over its projected clear disk, met from the object side) and follows that connection's own
+// specular chain through the lens; it scores when that chain is absorbed inside the mask. A
+// BSDF-sampled chain whose first segment meets the first surface is the same light: the two share
+// it by the balance heuristic (MIS), or, NEE only, the BSDF chain does not score. A vertex inside the
+// lens (below the top of its first surface: barrel, mounts, edges) also connects to a uniform point
+// of the mask on the detector (a shadow ray; the detector absorbs 1 − R_det of it), shared in the
+// same way with a BSDF segment that ends on the detector. Chains that start with neither (through
+// a lens element, or via a baffle mirror) are not sampled by NEE and score in full.
 #include <cmath>
 
+#include "core/units.h"
 #include "raytrace/dielectric_interface.h"
 #include "raytrace/forward_path.h"
 #include "raytrace/scatter_frame.h"
@@ -24,7 +28,10 @@ ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& refl
   ChainEnd end;
   for (int events = 0;; ++events) {
     const Hit hit = scene.intersect(ray);
-    if (events == 0) end.first_crossed = receiver.cross(ray.origin_m, ray.direction, hit.distance_m).through_aperture;
+    if (events == 0) {
+      end.first_part = hit.part;
+      end.first_distance_m = hit.distance_m;
+    }
     if (!hit.valid()) {
       end.kind = ChainEnd::Kind::escaped;
       return end;
@@ -33,6 +40,7 @@ ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& refl
     if (!surface) {
       end.kind = ChainEnd::Kind::mesh;
       end.hit = hit;
+      end.events = events;
       return end;
     }
     if (events >= kMaxOpticalEvents) {
@@ -49,6 +57,7 @@ ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& refl
       }
       end.kind = ChainEnd::Kind::detector;
       end.point = p;
+      end.first_on_detector = events == 0;
       // Light reaching the detector's back (never with the generated barrel) is not detected.
       end.on_mask = ray.direction.z() < 0.0 && receiver.mask().transmits(p.x(), p.y());
       return end;
@@ -61,6 +70,86 @@ ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& refl
 }
 
 namespace {
+
+// Next-event estimation from a vertex p inside the lens (below the top of its first surface, above
+// the detector: barrel, mounts, edges): a uniform point of the mask and a shadow ray to it (lens
+// surfaces in the way occlude it), G = cos θ_d·A_mask/r² (cos θ_d at the detector).
+struct DetectorLink {
+  Eigen::Vector3d direction, target;
+  double distance_m = 0.0, factor = 0.0;
+  bool valid = false;
+};
+
+bool inside_lens(const Receiver& r, const Eigen::Vector3d& p) {
+  return p.z() < r.lens().inner_top_z_m && p.z() > r.lens().detector_z_m;
+}
+
+DetectorLink sample_detector(const Receiver& r, const Eigen::Vector3d& p, Rng& rng) {
+  DetectorLink link;
+  const Eigen::Vector2d m = r.mask().sample_uniform(rng.uniform(), rng.uniform());
+  link.target = Eigen::Vector3d(m.x(), m.y(), r.lens().detector_z_m);
+  const Eigen::Vector3d v = link.target - p;
+  link.distance_m = v.norm();
+  link.direction = v / link.distance_m;
+  const double cos_d = -link.direction.z();
+  if (!(cos_d > 0)) return link;
+  link.factor = cos_d * r.mask().area_m2() / (link.distance_m * link.distance_m);
+  link.valid = true;
+  return link;
+}
+
+// The solid-angle density of sample_detector(p) producing direction d.
+double detector_pdf(const Receiver& r, const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
+  if (!(d.z() < 0)) return 0.0;
+  const double t = (p.z() - r.lens().detector_z_m) / (-d.z());
+  const Eigen::Vector3d y = p + t * d;
+  if (!r.mask().transmits(y.x(), y.y())) return 0.0;
+  return t * t / (-d.z() * r.mask().area_m2());
+}
+
+// Next-event estimation onto the lens's first surface (its entrance, traced from above): a point y
+// uniform over the surface's projection on the z plane (the disk of its clear radius a), so
+// dω = dA_proj·|cos θ_y|/(|n_z(y)|·r²) and pdf_ω = r²·|n_z(y)|/(|cos θ_y|·π a²).
+struct EntranceLink {
+  Eigen::Vector3d direction;
+  double distance_m = 0.0, factor = 0.0;  // factor = 1/pdf_ω
+  bool valid = false;
+};
+
+int entrance_part(const Scene& scene) { return static_cast<int>(scene.mesh_part_count()); }
+
+EntranceLink sample_entrance(const Scene& scene, const Eigen::Vector3d& p, Rng& rng) {
+  EntranceLink link;
+  const OpticalSurface& s = *scene.optical(entrance_part(scene));
+  const double a = s.radius_m;
+  const double r = a * std::sqrt(rng.uniform()), phi = 2 * kPi * rng.uniform();
+  const double x = r * std::cos(phi), y = r * std::sin(phi);
+  const double z = s.z_at(r);
+  if (!std::isfinite(z)) return link;
+  const Eigen::Vector3d target(x, y, z);
+  const Eigen::Vector3d v = target - p;
+  link.distance_m = v.norm();
+  link.direction = v / link.distance_m;
+  const Eigen::Vector3d n = s.normal_up(target);
+  const double cos_y = -link.direction.dot(n);
+  if (!(cos_y > 0)) return link;  // the surface must be met from above (the object side)
+  // The target must be where the ray first meets the surface (a ray can cross a cap twice).
+  const auto first = intersect_optical(s, p, link.direction, 0.0, link.distance_m * (1 + 1e-9));
+  if (!first || std::abs(*first - link.distance_m) > 1e-9 * link.distance_m + 1e-12) return link;
+  link.factor = cos_y * kPi * a * a / (std::abs(n.z()) * link.distance_m * link.distance_m);
+  link.valid = true;
+  return link;
+}
+
+// The density of sample_entrance(p) producing d, given that d first meets the entrance at distance t.
+double entrance_pdf(const Scene& scene, const Eigen::Vector3d& p, const Eigen::Vector3d& d, double t) {
+  const OpticalSurface& s = *scene.optical(entrance_part(scene));
+  const Eigen::Vector3d y = p + t * d;
+  const Eigen::Vector3d n = s.normal_up(y);
+  const double cos_y = -d.dot(n);
+  if (!(cos_y > 0)) return 0.0;
+  return t * t * std::abs(n.z()) / (cos_y * kPi * s.radius_m * s.radius_m);
+}
 
 bool is_lens_part(const PstProblem& problem, int part) {
   return static_cast<std::size_t>(part) >= problem.first_lens_part;
@@ -96,6 +185,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
   int last_part = -1;
   bool reflected = false, optics_scatter = false;
   bool after_diffuse = false;  // the chain starts at a non-specular vertex
+  bool through_optics = false;  // an optical event happened before the first scatter
   double prev_pdf = 0.0;
   Eigen::Vector3d prev_vertex = ray.origin_m;
   tally.energy.injected += 1.0;
@@ -117,15 +207,21 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
       }
       tally.energy.received += throughput;
       double weight = 1.0;
-      if (after_diffuse && end.first_crossed && c.nee) {
-        const double p_nee = receiver.connection_pdf(prev_vertex, first_direction);
-        weight = c.mis ? prev_pdf / (prev_pdf + p_nee) : 0.0;
+      if (after_diffuse && c.nee) {
+        // The same light as a next-event connection of the previous vertex (window or detector)?
+        double p_nee = 0.0;
+        if (end.first_part == entrance_part(scene))
+          p_nee = entrance_pdf(scene, prev_vertex, first_direction, end.first_distance_m);
+        if (end.first_on_detector && inside_lens(receiver, prev_vertex))
+          p_nee = detector_pdf(receiver, prev_vertex, first_direction);
+        if (p_nee > 0.0) weight = c.mis ? prev_pdf / (prev_pdf + p_nee) : 0.0;
       }
       if (weight > 0.0) add(throughput * weight, order, last_part, mechanism_of(order, reflected, optics_scatter), end.point);
       break;
     }
     const Hit& hit = end.hit;
-    if (order == c.options.max_order) {
+    through_optics = through_optics || end.events > 0;
+    if (order == c.options.max_order || (order == 0 && !through_optics && c.options.first_scatter_through_optics_only)) {
       tally.energy.truncated += throughput;
       break;
     }
@@ -142,9 +238,9 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     const Frame frame = Frame::from_normal(n);
     const Eigen::Vector3d wi = frame.to_local(-ray.direction);
 
-    // Next-event estimation: a point of the exit disk, then that connection's own chain.
+    // Next-event estimation: a point of the lens's entrance surface, then that connection's own chain.
     if (c.nee && !model.is_specular()) {
-      const Receiver::Connection link = receiver.sample_connection(p, rng);
+      const EntranceLink link = sample_entrance(scene, p, rng);
       if (link.valid) {
         const Eigen::Vector3d wo = frame.to_local(link.direction);
         const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
@@ -152,10 +248,31 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           Ray connection{scene.leave_surface(p, n, link.direction), link.direction};
           bool connection_reflected = reflected;
           const ChainEnd e = follow_optics(c.problem, connection, rng, connection_reflected);
-          if (e.first_crossed && e.kind == ChainEnd::Kind::detector && e.on_mask) {
+          // Unoccluded: the chain's first hit is the entrance at the sampled point.
+          const bool reached = e.first_part == entrance_part(scene) &&
+                               std::abs(e.first_distance_m - link.distance_m) <= 1e-6 * link.distance_m + scene.offset_m();
+          if (reached && e.kind == ChainEnd::Kind::detector && e.on_mask) {
             const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
             add(throughput * f * wo.z() * link.factor * mis_weight, order, hit.part,
                 mechanism_of(order, connection_reflected, optics_scatter), e.point);
+          }
+        }
+      }
+    }
+
+    // … and, inside the lens, a point of the mask on the detector (absorbed: 1 − R_det).
+    if (c.nee && !model.is_specular() && inside_lens(receiver, p)) {
+      const DetectorLink link = sample_detector(receiver, p, rng);
+      if (link.valid) {
+        const Eigen::Vector3d wo = frame.to_local(link.direction);
+        const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
+        if (f > 0) {
+          Ray shadow{scene.leave_surface(p, n, link.direction), link.direction};
+          shadow.tfar_m = link.distance_m * (1.0 - 1e-9) - scene.offset_m();
+          if (!scene.occluded(shadow)) {
+            const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
+            add(throughput * f * wo.z() * link.factor * (1.0 - receiver.lens().detector_reflectance) * mis_weight, order,
+                hit.part, mechanism_of(order, reflected, optics_scatter), link.target);
           }
         }
       }

@@ -44,7 +44,10 @@ struct PstOptions {
   // Forward with NEE: weight NEE and BSDF-sampled receiver hits by the balance heuristic (MIS).
   // Off: NEE only (BSDF-sampled hits after a non-specular vertex never score).
   bool multiple_importance = true;
-  double roulette_threshold = 1e-3;  // below this throughput a path survives with p = throughput/threshold
+  double roulette_threshold = 1e-3;
+  // Traced lens, forward only (the adjoint's own forward pass): a path whose first scatter vertex is
+  // reached without any optical event (lit directly) ends there, its power counted as truncated.
+  bool first_scatter_through_optics_only = false;  // below this throughput a path survives with p = throughput/threshold
   // Called from worker threads with the fraction of work done (0..1); may be empty.
   std::function<void(double)> progress;
 };

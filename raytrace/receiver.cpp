@@ -26,9 +26,11 @@ Receiver Receiver::focal_plane(double radius_m, double focal_length_m, const geo
   return r;
 }
 
-Receiver Receiver::traced_lens(double radius_m, double efl_m, const geometry::FocalMask& mask) {
+Receiver Receiver::traced_lens(double radius_m, double efl_m, const geometry::FocalMask& mask, const LensGeometry& lens) {
   Receiver r = focal_plane(radius_m, efl_m, mask);
+  STRAY_CHECK(lens.detector_z_m < lens.inner_top_z_m);
   r.kind_ = Kind::lens;
+  r.lens_ = lens;
   return r;
 }
 

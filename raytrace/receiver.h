@@ -8,9 +8,10 @@
 //           detector when the FocalMask transmits there; E_out is the mean irradiance over the
 //           mask's transmitting area.
 //  - lens:  a traced lens (raytrace/traced_lens.h) behind the exit disk: the detector is the lens's
-//           detector plane in the scene and the mask applies at the traced landing point. cross()
-//           and sample_connection() are the exit disk's (next-event estimation aims at the disk;
-//           the specular chain through the lens is then traced), averaging_area_m2() is the mask's.
+//           detector plane in the scene and the mask applies at the traced landing point;
+//           averaging_area_m2() is the mask's. Its next-event techniques (onto the lens's first
+//           surface, and onto the mask from inside the lens) are in raytrace/lens_path.cpp,
+//           with the LensGeometry they need; cross() and sample_connection() are the exit disk's.
 // PST = P_received / (E_in · averaging_area_m2()).
 //
 // Next-event estimation from a surface point p: `sample_connection` picks a direction towards the
@@ -36,7 +37,13 @@ class Receiver {
   static Receiver focal_plane(double radius_m, double focal_length_m, const geometry::FocalMask& mask);
   // The traced lens's detector with `mask` (in detector-plane metres, scaled to the lens's EFL);
   // radius_m is the exit disk that next-event estimation aims at.
-  static Receiver traced_lens(double radius_m, double efl_m, const geometry::FocalMask& mask);
+  struct LensGeometry {
+    double inner_top_z_m = 0.0;  // the top of the lens's first surface: below it (above the detector) the lens's inside
+    double detector_z_m = 0.0;
+    double detector_reflectance = 0.0;
+  };
+  static Receiver traced_lens(double radius_m, double efl_m, const geometry::FocalMask& mask, const LensGeometry& lens);
+  const LensGeometry& lens() const { return lens_; }
 
   Kind kind() const { return kind_; }
   const char* name() const { return kind_ == Kind::exit ? "exit" : "focal"; }
@@ -75,6 +82,7 @@ class Receiver {
   double radius_m_ = 0.0;
   double focal_length_m_ = 0.0;
   geometry::FocalMask mask_ = geometry::FocalMask::disk(1.0);
+  LensGeometry lens_;
 };
 
 }  // namespace stray::raytrace

@@ -113,6 +113,14 @@ TracedLens place_lens(const optics::Prescription& lens, const TracedLensOptions&
     lowest_z = std::min(lowest_z, z0);
     t.surfaces.push_back(std::move(s));
   }
+  if (t.surfaces.empty()) throw_input_error("{}: no refracting surface to trace", at);
+  {
+    double z0 = 0, z1 = 0;
+    t.surfaces.front().z_range(z0, z1);
+    t.geometry.inner_top_z_m = z1;
+    t.geometry.detector_z_m = t.detector_z_m;
+    t.geometry.detector_reflectance = options.detector_reflectance;
+  }
   if (!(t.detector_z_m < lowest_z))
     throw_input_error("{}: the image plane ({}) at z = {:.6g} mm is not behind the lowest lens point z = {:.6g} mm",
                       at, image_plane_name(options), t.detector_z_m * kMToMm, lowest_z * kMToMm);

@@ -20,6 +20,7 @@
 #include "geometry/mesh.h"
 #include "optics/prescription.h"
 #include "raytrace/optical_surface.h"
+#include "raytrace/receiver.h"
 
 namespace stray::raytrace {
 
@@ -49,6 +50,9 @@ struct TracedLens {
   double detector_z_m = 0.0;             // sensor frame
   double image_defocus_m = 0.0;          // detector plane − paraxial image plane, along the light
   double barrel_radius_m = 0.0;
+  // What the receiver needs of it (raytrace/receiver.h): the top of the first surface (its highest
+  // point), the detector plane and reflectance.
+  Receiver::LensGeometry geometry;
 
   // The detector (the last optical surface).
   const OpticalSurface& detector() const { return surfaces.back(); }

@@ -30,8 +30,16 @@ albedo::PstTable to_pst_table(const raytrace::PstCurve& c, const std::string& na
 
 raytrace::PstCurve trace_pst(const RunSetup& s, const raytrace::Scene& scene, const raytrace::Receiver& receiver,
                              const std::string& label) {
+  return trace_pst(s, pst_problem(scene, s.rules, receiver), label);
+}
+
+raytrace::PstCurve trace_focal_pst(const RunSetup& s, const raytrace::Scene& scene, const std::string& label) {
+  const FocalTraceProblem focal = focal_trace_problem(s, scene);
+  return trace_pst(s, focal.problem, label);
+}
+
+raytrace::PstCurve trace_pst(const RunSetup& s, const raytrace::PstProblem& problem, const std::string& label) {
   const std::vector<raytrace::SourceDirection> directions = source_directions(s.angles_deg, s.azimuths_deg);
-  const raytrace::PstProblem problem = pst_problem(scene, s.rules, receiver);
   raytrace::PstCurve curve = with_progress(label, s.pst_options, [&](const raytrace::PstOptions& options) {
     return raytrace::compute_pst(problem, directions, s.method, options);
   });
@@ -141,7 +149,7 @@ ChainResult run_chain(const RunSetup& s, const std::function<void(int, int, cons
   stage(2, kStages, fmt::format("PST ({}, {} paths, {} directions): exit and focal receivers",
                                 raytrace::method_name(s.method), s.pst_options.paths_per_angle, s.angles_deg.size() * s.azimuths_deg.size()));
   r.pst_exit = trace_pst(s, scene, s.exit_receiver, "pst exit");
-  r.pst_focal = trace_pst(s, scene, s.focal_receiver, "pst focal");
+  r.pst_focal = trace_focal_pst(s, scene, "pst focal");
   r.exit_table = to_pst_table(r.pst_exit, "pst_exit");
   r.focal_table = to_pst_table(r.pst_focal, "pst_focal");
   std::tie(r.pst_exit_at_exclusion, r.pst_exit_at_exclusion_err) =

@@ -79,6 +79,9 @@ Verdict detect(const RunSetup& setup, double focal_irradiance_w_m2);
 // Pieces of the chain, shared with `stray sweep`.
 raytrace::PstCurve trace_pst(const RunSetup& setup, const raytrace::Scene& scene, const raytrace::Receiver& receiver,
                              const std::string& label);
+raytrace::PstCurve trace_pst(const RunSetup& setup, const raytrace::PstProblem& problem, const std::string& label);
+// The focal curve: through the ideal lens on `scene`, or through the traced lens (focal_trace_problem).
+raytrace::PstCurve trace_focal_pst(const RunSetup& setup, const raytrace::Scene& scene, const std::string& label);
 albedo::PstTable to_pst_table(const raytrace::PstCurve& curve, const std::string& name);
 // The entrance irradiance and spectrum of every (H, φ) case (independent of the baffle).
 std::vector<AlbedoCase> albedo_spectra(const RunSetup& setup);

@@ -34,7 +34,7 @@ FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& 
 }
 
 raytrace::Receiver lens_receiver(const LensSetup& lens, double exit_radius_m, const geometry::FocalMask& mask) {
-  return raytrace::Receiver::traced_lens(exit_radius_m, lens.lens.efl_m, mask);
+  return raytrace::Receiver::traced_lens(exit_radius_m, lens.lens.efl_m, mask, lens.lens.geometry);
 }
 
 }  // namespace stray::study

@@ -39,6 +39,11 @@ nlohmann::json pst_points_json(const raytrace::PstCurve& curve) {
                       {"by_order", p.by_order},
                       {"by_part", by_part},
                       {"truncated_fraction", p.truncated_fraction}});
+    if (curve.receiver == "focal") {
+      nlohmann::json mechanisms = nlohmann::json::object();
+      for (std::size_t k = 0; k < raytrace::kMechanismNames.size(); ++k) mechanisms[raytrace::kMechanismNames[k]] = p.by_mechanism[k];
+      points.back()["by_mechanism"] = mechanisms;
+    }
   }
   return points;
 }

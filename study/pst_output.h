@@ -1,7 +1,8 @@
 #pragma once
 // A traced PST curve as the user reads it, the same from `stray pst`, `stray run` and the sweep:
 // the CSV of docs/cli.md (theta_deg,psi_deg,pst,pst_err,direct,scattered,order1,order2,order3plus),
-// the JSON points (with 1σ errors, by order, by part, truncated fraction), and the breakdown plot
+// the JSON points (with 1σ errors, by order, by part, truncated fraction; on the focal receiver by
+// mechanism: direct, baffle, optics_scatter, ghost), and the breakdown plot
 // (total with error bars, direct, scattered, orders 1, 2, 3+) at one azimuth.
 #include <string>
 

@@ -1,5 +1,7 @@
 #include "study/run_setup.h"
 
+#include "study/pst_trace.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -84,6 +86,26 @@ void setup_optics(RunSetup& r) {
     key_error(s, "optics.aperture_radius_mm",
               fmt::format("{} mm differs from the generated baffle's exit_radius_mm {} mm (set both alike)",
                           r.aperture_radius_m * kMToMm, r.design->spec.exit_radius_m * kMToMm));
+  if (s.string("optics.model") == "lens") {
+    if (!s.has("optics.lens_file")) key_error(s, "optics.lens_file", "required with model = \"lens\"");
+    if (s.given("optics.focal_length_mm"))
+      key_error(s, "optics.focal_length_mm", "the traced lens (model = \"lens\") has its own EFL; remove this key");
+    raytrace::TracedLensOptions lens_options;
+    lens_options.wavelength_m = s.number("optics.wavelength_nm") * 1e-9;
+    lens_options.detector_reflectance = s.number("optics.detector_reflectance");
+    lens_options.gap_m = s.number("optics.lens_gap_mm") * kMmToM;
+    at_key(s, "optics.image_plane", [&] {
+      raytrace::parse_image_plane(s.string("optics.image_plane"), "optics.image_plane", lens_options);
+      return 0;
+    });
+    const std::string file = s.path("optics.lens_file").string();
+    r.lens = at_key(s, "optics.lens_file", [&] { return load_lens(file, lens_options, r.aperture_radius_m); });
+    r.focal_length_m = r.lens->lens.efl_m;  // the mask and the detector budget follow the real EFL
+  } else {
+    for (const char* key : {"optics.lens_file", "optics.image_plane", "optics.detector_reflectance", "optics.lens_gap_mm",
+                            "optics.wavelength_nm"})
+      if (s.given(key)) key_error(s, key, "applies to model = \"lens\" only (optics.model is \"ideal\")");
+  }
   const double f = r.focal_length_m;
   if (s.string("focal_plane.mask") == "nslit") {
     const geometry::NSlitShape shape = scenario_slit_shape(s);
@@ -97,7 +119,8 @@ void setup_optics(RunSetup& r) {
     r.focal_mask = scenario_field_rectangle(s, f);
   }
   r.exit_receiver = raytrace::Receiver::exit_aperture(r.aperture_radius_m);
-  r.focal_receiver = raytrace::Receiver::focal_plane(r.aperture_radius_m, f, r.focal_mask);
+  r.focal_receiver = r.lens ? lens_receiver(*r.lens, r.aperture_radius_m, r.focal_mask)
+                            : raytrace::Receiver::focal_plane(r.aperture_radius_m, f, r.focal_mask);
 }
 
 void setup_pst(RunSetup& r, std::uint64_t seed) {
@@ -233,6 +256,18 @@ geometry::NSlitShape scenario_slit_shape(const Scenario& s, std::optional<double
     key_error(s, "focal_plane.slit_width_deg", "the slit width must be smaller than the slit spacing");
   }
   return shape;
+}
+
+FocalTraceProblem focal_trace_problem(const RunSetup& setup, const raytrace::Scene& baffle_scene) {
+  FocalTraceProblem f;
+  if (!setup.lens) {
+    f.problem = pst_problem(baffle_scene, setup.rules, setup.focal_receiver);
+    return f;
+  }
+  FocalScene lens_scene = focal_scene_with_lens(setup.mesh, *setup.lens, setup.rules);
+  f.lens_scene = std::move(lens_scene.scene);
+  f.problem = pst_problem(*f.lens_scene, lens_scene.rules, setup.focal_receiver, lens_scene.first_lens_part);
+  return f;
 }
 
 geometry::FocalMask scenario_field_rectangle(const Scenario& s, double focal_length_m) {

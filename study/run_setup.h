@@ -5,6 +5,7 @@
 // sweep settings and the detector inputs. Everything a user can get wrong is checked here, before
 // any output is written (InputError naming the scenario key and its file:line).
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "sensor/detection.h"
 #include "sensor/imaging_array.h"
 #include "sensor/pmt_budget.h"
+#include "study/lens_setup.h"
 #include "study/scenario.h"
 
 namespace stray::study {
@@ -35,10 +37,11 @@ struct RunSetup {
   std::vector<raytrace::MaterialRule> rules;
 
   // Optics and receivers (sensor frame, SI).
-  double aperture_radius_m = 0.0, focal_length_m = 0.0;
+  double aperture_radius_m = 0.0, focal_length_m = 0.0;  // focal length: the ideal lens's, or the traced lens's EFL
+  std::optional<LensSetup> lens;                         // optics.model = "lens"
   geometry::FocalMask focal_mask = geometry::FocalMask::disk(1.0);
   raytrace::Receiver exit_receiver = raytrace::Receiver::exit_aperture(1.0);
-  raytrace::Receiver focal_receiver = raytrace::Receiver::exit_aperture(1.0);
+  raytrace::Receiver focal_receiver = raytrace::Receiver::exit_aperture(1.0);  // traced when lens is set
 
   // PST.
   std::vector<double> angles_deg, azimuths_deg;
@@ -70,6 +73,15 @@ struct RunSetup {
 
 // Throws InputError naming the key and where it was given.
 RunSetup setup_run(const Scenario& scenario, bool quick, std::uint64_t seed);
+
+// The focal receiver's problem of a run: on the baffle's own scene with the ideal lens, or on a
+// scene of the baffle, the lens's mechanical parts and its optical surfaces (study/lens_setup.h)
+// with the traced lens. The problem points into `baffle_scene` or into lens_scene.
+struct FocalTraceProblem {
+  std::unique_ptr<raytrace::Scene> lens_scene;
+  raytrace::PstProblem problem;
+};
+FocalTraceProblem focal_trace_problem(const RunSetup& setup, const raytrace::Scene& baffle_scene);
 
 // The scenario's N-slit (focal_plane.slit_*; the width from slit_width_deg or the solid angle B),
 // or with `width_rad` that width instead (an override: an error then names no scenario key).

@@ -28,7 +28,8 @@ ScenarioFocalMap scenario_focal_map(const RunSetup& setup, double h_km, double p
   }
 
   const raytrace::Scene scene(setup.mesh);
-  const raytrace::PstProblem problem = pst_problem(scene, setup.rules, setup.focal_receiver);
+  const FocalTraceProblem focal = focal_trace_problem(setup, scene);
+  const raytrace::PstProblem& problem = focal.problem;
   const bool lit = !source.directions.empty() && source.total_normal_irradiance_w_m2 > 0;
   if (lit) {
     out.map = with_progress("render", options, [&](const raytrace::PstOptions& run) {

@@ -26,6 +26,12 @@ const std::vector<KeySpec>& scenario_schema() {
       // [optics]
       key("optics.aperture_radius_mm", K::number, "28.0", "mm", "Optics clear aperture radius (the exit aperture of the baffle; 56 mm diameter in docs/model.md section 4)", 1e-3, 1e4),
       key("optics.focal_length_mm", K::number, "100.0", "mm", "Focal length of the ideal lens (the project's choice: the design paper gives none)", 1e-3, 1e5),
+      key("optics.model", K::string, "\"ideal\"", "", "The lens behind the exit aperture: the ideal lens of focal_length_mm, or the traced prescription of lens_file (docs/model.md section 5)", -1e308, 1e308, {"ideal", "lens"}),
+      key("optics.lens_file", K::string, "", "", "Lens prescription (TOML lens file or Zemax .zmx), relative to the scenario file; required with model = \"lens\""),
+      key("optics.wavelength_nm", K::number, "550.0", "nm", "Wavelength of the traced lens (glass indices, Fresnel)", 200, 20000),
+      key("optics.image_plane", K::string, "\"file\"", "", "Detector position with model = \"lens\": file (the lens file's last thickness), paraxial, best-focus, or a distance in mm behind the last vertex"),
+      key("optics.detector_reflectance", K::number, "0.03", "", "Specular reflectance of the detector with model = \"lens\" (detector -> lens -> detector ghosts)", 0, 0.999),
+      key("optics.lens_gap_mm", K::number, "1.0", "mm", "Gap from the exit plane z = 0 to the first lens surface", 0, 1e4),
       // [focal_plane]
       key("focal_plane.mask", K::string, "\"nslit\"", "", "Detector region on the focal plane: the N-slit, or the field rectangle", -1e308, 1e308, {"none", "nslit"}),
       key("focal_plane.field_x_deg", K::number, "3.0", "deg", "Full field across the slits (scan direction) of the rectangle with mask = \"none\"", 1e-3, 120),

@@ -153,7 +153,7 @@ SweepResult run_sweep(const SweepRequest& q) {
     const albedo::PstTable exit = to_pst_table(v.curve, "exit");
     std::tie(v.pst_exit_at, v.pst_exit_at_err) = pst_at(exit, at_deg, setup->azimuths_deg.front());
     if (q.rank_by == "pst-focal" || q.rank_by == "focal") {
-      const raytrace::PstCurve fc = trace_pst(*setup, scene, setup->focal_receiver, "pst focal");
+      const raytrace::PstCurve fc = trace_focal_pst(*setup, scene, "pst focal");
       const albedo::PstTable focal = to_pst_table(fc, "focal");
       if (q.rank_by == "pst-focal") v.figure = pst_at(focal, at_deg, setup->azimuths_deg.front()).first;
       if (need_albedo) {

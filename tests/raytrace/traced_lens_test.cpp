@@ -126,7 +126,8 @@ TEST(TracedLens, PlaneParallelPlateTransmissionAndGhosts) {
   s[1].name = "plate_back", s[1].vertex_z_m = -0.006, s[1].index_above = n, s[1].index_below = 1.0;
   s[2].name = "detector", s[2].kind = OpticalSurface::Kind::detector, s[2].vertex_z_m = -0.05, s[2].reflectance = 0.0;
   const Scene scene(geometry::Mesh{}, s);
-  const Receiver receiver = Receiver::traced_lens(0.012, 0.1, geometry::FocalMask::rectangle(0.012, 0.012));
+  const Receiver receiver = Receiver::traced_lens(0.012, 0.1, geometry::FocalMask::rectangle(0.012, 0.012),
+                                                  Receiver::LensGeometry{-0.001, -0.05, 0.0});
   const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
   PstOptions options;
   options.paths_per_angle = 400'000;
@@ -158,7 +159,7 @@ void expect_rays_match_reference(const optics::Prescription& lens) {
   for (auto& s : traced.surfaces)
     if (s.kind == OpticalSurface::Kind::interface) s.reflectance = 0.0;  // transmit every ray
   const Scene scene(geometry::Mesh{}, traced.surfaces);
-  const Receiver receiver = Receiver::traced_lens(0.0127, traced.efl_m, geometry::FocalMask::disk(0.02));
+  const Receiver receiver = Receiver::traced_lens(0.0127, traced.efl_m, geometry::FocalMask::disk(0.02), traced.geometry);
   const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
   const optics::ParaxialResult para = optics::analyse_paraxial(lens, kWavelength);
   double worst = 0.0;
@@ -201,7 +202,7 @@ TEST(TracedLens, OffAxisStarLandsAtTheChiefRayPoint) {
   o.mechanics = false;
   const TracedLens traced = place_lens(lens, o, 0.0127);
   const Scene scene(geometry::Mesh{}, traced.surfaces);
-  const Receiver receiver = Receiver::traced_lens(0.0127, traced.efl_m, geometry::FocalMask::disk(0.01));
+  const Receiver receiver = Receiver::traced_lens(0.0127, traced.efl_m, geometry::FocalMask::disk(0.01), traced.geometry);
   const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
   const double theta = deg_to_rad(1.0);
   FocalMapSpec spec;
@@ -243,7 +244,7 @@ TEST(TracedLens, ForwardAndAdjointAgreeThroughAnUncoatedSingletWithItsBarrel) {
   const Scene scene(mesh, traced.surfaces);
   const double f = traced.efl_m;
   const Receiver receiver = Receiver::traced_lens(
-      0.012, f, geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0))));
+      0.012, f, geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0))), traced.geometry);
   // Black lens parts: the forward estimator's NEE then covers every scoring path (light scattered
   // inside the barrel reaches the detector only by BSDF sampling, a heavy tail that needs ~10× the
   // paths to reach the same error; the adjoint samples it well).
@@ -288,7 +289,7 @@ TEST(TracedLens, BitIdenticalForAnyThreadCount) {
   const std::size_t first_lens_part = mesh.parts.size();
   for (const auto& part : traced.mechanics.parts) mesh.parts.push_back(part);
   const Scene scene(mesh, traced.surfaces);
-  const Receiver receiver = Receiver::traced_lens(0.012, traced.efl_m, geometry::FocalMask::disk(0.004));
+  const Receiver receiver = Receiver::traced_lens(0.012, traced.efl_m, geometry::FocalMask::disk(0.004), traced.geometry);
   const PstProblem problem = problem_of(scene, receiver, "lambertian:0.1", first_lens_part);
   PstOptions options;
   options.paths_per_angle = 5000;
