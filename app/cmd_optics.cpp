@@ -14,6 +14,7 @@
 #include "core/log.h"
 #include "plot/picture_files.h"
 #include "study/lens_inspection.h"
+#include "study/scenario.h"
 #include "study/lens_layout_figure.h"
 
 namespace stray::app {
@@ -29,12 +30,20 @@ struct OpticsInspectOptions {
   std::string plot_size = "1200x700";
 };
 
-void run_optics_inspect(const OpticsInspectOptions& o) {
+void run_optics_inspect(OpticsInspectOptions o) {
   // Validate every input before any work or output.
-  if (!o.scenario.empty())
-    throw_input_error("--scenario {}: scenarios do not name a lens yet (the trace uses the ideal lens of [optics]); "
-                      "give a lens file: stray optics inspect LENS.toml | LENS.zmx",
-                      o.scenario);
+  if (!o.scenario.empty()) {
+    // The scenario's traced lens (optics.model = "lens") at its optics.wavelength_nm; the flag overrides.
+    if (!o.lens.empty()) throw_input_error("{} and --scenario {}: give one of them", o.lens, o.scenario);
+    const study::Scenario scenario = study::Scenario::load(o.scenario);
+    if (scenario.string("optics.model") != "lens")
+      throw_input_error("--scenario {}: optics.model is \"{}\", not \"lens\": the scenario traces the ideal lens "
+                        "and names no lens file", o.scenario, scenario.string("optics.model"));
+    if (!scenario.has("optics.lens_file"))
+      throw_input_error("--scenario {}: optics.lens_file is required with model = \"lens\"", o.scenario);
+    o.lens = scenario.path("optics.lens_file").lexically_normal().string();
+    if (!o.wavelength_nm) o.wavelength_nm = scenario.number("optics.wavelength_nm");
+  }
   if (o.lens.empty()) throw_input_error("stray optics inspect: give a lens file (LENS.toml or LENS.zmx)");
   if (!std::filesystem::exists(o.lens)) throw_input_error("{}: no such lens file", o.lens);
   if (o.wavelength_nm && !(std::isfinite(*o.wavelength_nm) && *o.wavelength_nm > 0.0))
@@ -69,7 +78,7 @@ void add_optics_command(CLI::App& parent, const GlobalOptions& /*global*/) {
       "inspect", "Read a lens file (TOML or Zemax .zmx) and report EFL, BFL, pupil, F/#, spot, field mapping, ghosts");
   cmd->add_option("LENS", o->lens, "Lens file: .toml (CLI.md \"Lens files\") or Zemax .zmx (UTF-8 or UTF-16)");
   cmd->add_option("--scenario", o->scenario,
-                  "Scenario file: refused for now (exit 2), as scenarios do not name a lens yet");
+                  "Scenario file with optics.model = \"lens\": inspect its lens_file at its optics.wavelength_nm");
   cmd->add_option("--wavelength-nm", o->wavelength_nm,
                   "Wavelength, nm (default: the file's primary wavelength: a .zmx PWAV, a TOML wavelength_nm, else 550)");
   cmd->add_option("--field-deg", o->field_deg,

@@ -8,6 +8,8 @@
 
 #include "core/output_file.h"
 #include "core/units.h"
+#include "study/lens_summary.h"
+#include "study/pst_output.h"
 #include "study/report_document.h"
 
 namespace stray::study {
@@ -71,14 +73,17 @@ Document build_document(const RunSetup& s, const ChainResult& r, const std::vect
       req));
 
   d.heading("Baffle and optics");
-  d.bullets({fmt::format("baffle: {}, {} parts, {} triangles", s.baffle_source, r.part_names.size(), r.triangles),
+  std::vector<std::string> optics_lines = {
+      fmt::format("baffle: {}, {} parts, {} triangles", s.baffle_source, r.part_names.size(), r.triangles),
              fmt::format("materials: `{}`", fmt::join(s.scenario.strings("materials.assign"), "`, `")),
              fmt::format("optics: aperture radius {:g} mm, focal length {:g} mm; focal mask {} ({:.4g} mm²)",
                          s.aperture_radius_m * 1e3, s.focal_length_m * 1e3, s.focal_mask.describe(),
                          s.focal_mask.area_m2() * 1e6),
              fmt::format("PST: {} estimator, {} paths per receiver, {} angles {}..{}°, max order {}", r.pst_exit.method,
                          r.pst_exit.paths_per_angle, s.angles_deg.size(), s.angles_deg.front(), s.angles_deg.back(),
-                         s.pst_options.max_order)});
+                         s.pst_options.max_order)};
+  if (s.lens) optics_lines.push_back(lens_summary_text(summarize_lens(*s.lens, s.focal_mask)));
+  d.bullets(optics_lines);
 
   d.heading("PST curve (selected angles; every angle in pst_exit.csv and pst_focal.csv)");
   std::vector<std::vector<std::string>> p = {
@@ -94,7 +99,24 @@ Document build_document(const RunSetup& s, const ChainResult& r, const std::vect
   d.table(p);
   std::size_t focal_scattered = 0;
   for (const auto& f : r.pst_focal.points) focal_scattered += f.scattered.mean > 0;
-  if (focal_scattered == 0)
+  if (s.lens) {
+    d.heading("Focal PST through the traced lens, by mechanism (docs/cli.md by_mechanism)");
+    std::vector<std::vector<std::string>> m = {
+        {"θ [°]", "PST focal", "direct", "baffle light", "lens-part scatter", "ghosts", "largest part"}};
+    for (std::size_t i = 0; i < n; i += stride) {
+      const auto& f = r.pst_focal.points[i];
+      std::string top = "–";
+      double best = 0.0;
+      for (const auto& [name, v] : f.by_part)
+        if (v > best) best = v, top = fmt::format("{} ({})", name, g3(v));
+      m.push_back({fmt::format("{:g}", f.theta_deg), pm(f.pst.mean, f.pst.std_error), g3(f.by_mechanism[0]),
+                   g3(f.by_mechanism[1]), g3(f.by_mechanism[2]), g3(f.by_mechanism[3]), top});
+    }
+    d.table(m);
+    d.paragraph("direct: no event but refraction; baffle light: scattered on baffle parts only; lens-part scatter: at "
+                "least one scatter on the lens's edges, mounts, stop or barrel; ghosts: at least one Fresnel, total "
+                "internal or detector reflection and no lens-part scatter. The columns sum to the PST.");
+  } else if (focal_scattered == 0)
     d.paragraph(fmt::format(
         "The focal-plane PST has no scattered part at any of the {} angles ({} paths): traced back through the ideal "
         "lens, the detector mask sees no baffle surface (the vane tips clear the field envelope), so stray light on the "
@@ -151,6 +173,10 @@ json pst_json(const raytrace::PstCurve& c) {
     pts.push_back({{"theta_deg", p.theta_deg}, {"psi_deg", p.psi_deg}, {"pst", p.pst.mean}, {"pst_err", p.pst.std_error},
                    {"direct", p.direct.mean}, {"scattered", p.scattered.mean}, {"by_order", p.by_order},
                    {"truncated_fraction", p.truncated_fraction}});
+  if (c.receiver == "focal") {
+    const json full = pst_points_json(c);  // the same by_mechanism as `stray pst --json`
+    for (std::size_t i = 0; i < pts.size(); ++i) pts[i]["by_mechanism"] = full[i]["by_mechanism"];
+  }
   return {{"receiver", c.receiver}, {"method", c.method}, {"rays", c.paths_per_angle}, {"points", pts}};
 }
 
@@ -232,7 +258,7 @@ json summary_json(const RunSetup& s, const ChainResult& r, const RunMeta& meta) 
   timings["setup"] = meta.setup_seconds;
   for (const auto& st : r.timings) timings[st.stage] = st.seconds;
   timings["figures"] = meta.figures_seconds;
-  return {{"version", meta.version},
+  json out = {{"version", meta.version},
           {"git_revision", meta.git_revision},
           {"git_revision_source", meta.git_revision_source},
           {"seed", meta.seed},
@@ -261,6 +287,8 @@ json summary_json(const RunSetup& s, const ChainResult& r, const RunMeta& meta) 
           {"cases", cases},
           {"pst_exit", pst_json(r.pst_exit)},
           {"pst_focal", pst_json(r.pst_focal)}};
+  if (s.lens) out["lens"] = lens_summary_json(summarize_lens(*s.lens, s.focal_mask));
+  return out;
 }
 
 void write_run_outputs(const std::filesystem::path& dir, const RunSetup& s, const ChainResult& r,

@@ -8,6 +8,7 @@
 #include "core/units.h"
 #include "plot/figure.h"
 #include "plot/presets.h"
+#include "study/lens_summary.h"
 
 namespace stray::study {
 namespace {
@@ -40,6 +41,25 @@ RunFigure pst_plot(const RunSetup& s, const ChainResult& r) {
                                      plot::Marker::none));
   plot.curves.push_back(preset_curve(r.pst_focal, psi, "focal plane (system PST)", false, plot::LineStyle::solid,
                                      plot::Marker::square));
+  if (s.lens) {
+    // Through the traced lens: the focal PST's mechanisms (docs/cli.md by_mechanism), no error bars.
+    const std::pair<raytrace::Mechanism, const char*> shown[] = {{raytrace::Mechanism::baffle, "focal: baffle light"},
+                                                                 {raytrace::Mechanism::optics_scatter, "focal: lens-part scatter"},
+                                                                 {raytrace::Mechanism::ghost, "focal: ghosts"}};
+    for (const auto& [mechanism, label] : shown) {
+      plot::PstPlotCurve c;
+      c.label = label;
+      c.line = plot::LineStyle::dotted;
+      c.marker = plot::Marker::none;
+      for (const auto& p : r.pst_focal.points) {
+        if (p.psi_deg != psi) continue;
+        c.theta_deg.push_back(p.theta_deg);
+        c.pst.push_back(p.by_mechanism[static_cast<std::size_t>(mechanism)]);
+        c.pst_err.push_back(0.0);
+      }
+      plot.curves.push_back(std::move(c));
+    }
+  }
   plot.field_edge_deg = s.field_edge_deg;
   plot.exclusion_deg = s.exclusion_angle_deg;
   return {"pst.png", "PST against off-axis angle at the exit aperture and on the focal-plane mask, 1-sigma error bars",
@@ -145,6 +165,14 @@ std::vector<RunFigure> run_figures(const RunSetup& s, const ChainResult& r) {
   out.push_back(exit_plot(s, r, false));
   out.push_back(orbit_plot(s, r));
   out.push_back(margin_plot(s, r));
+  if (s.lens) {
+    const LensSummary lens = summarize_lens(*s.lens, s.focal_mask);
+    out.push_back({"lens_layout.png",
+                   fmt::format("The traced lens {}: meridional section with real-ray fans on axis and at the detector "
+                               "corner ({:.2f}°)",
+                               lens.name, rad_to_deg(lens.field_corner_rad)),
+                   lens_summary_figure(*s.lens, lens).render()});
+  }
   return out;
 }
 

@@ -98,7 +98,7 @@ void setup_optics(RunSetup& r) {
       raytrace::parse_image_plane(s.string("optics.image_plane"), "optics.image_plane", lens_options);
       return 0;
     });
-    const std::string file = s.path("optics.lens_file").string();
+    const std::string file = s.path("optics.lens_file").lexically_normal().string();
     r.lens = at_key(s, "optics.lens_file", [&] { return load_lens(file, lens_options, r.aperture_radius_m); });
     r.focal_length_m = r.lens->lens.efl_m;  // the mask and the detector budget follow the real EFL
   } else {

@@ -9,7 +9,8 @@
 //  - the UTF-16 Edmund 49-270 file reads (EFL ≈ 4.5 mm); an unknown glass exits 2 naming it;
 //  - --plot writes a PNG of the requested size with dark (drawn) pixels in its middle; a --plot
 //    that is not .png, a bad wavelength or a missing file exits 2 and leaves no file behind;
-//  - --scenario exits 2 saying scenarios do not name a lens yet.
+//  - --scenario of an ideal-lens scenario exits 2 saying it names no lens file; --scenario of a
+//    scenario with optics.model = "lens" inspects its lens at its wavelength.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -194,7 +195,7 @@ TEST(OpticsCli, BadInputExitsTwoAndLeavesNoFile) {
   const CliRun scenario = run(dir, "optics inspect --scenario '" + (fs::path(STRAY_SOURCE_DIR) / "assets" / "scenarios" /
                                                                   "starmapper.toml").string() + "'");
   EXPECT_EQ(scenario.code, 2);
-  EXPECT_NE(scenario.err.find("do not name a lens"), std::string::npos) << scenario.err;
+  EXPECT_NE(scenario.err.find("names no lens file"), std::string::npos) << scenario.err;
   EXPECT_EQ(files_in(dir), std::vector<std::string>{"singlet.toml"});
 }
 
