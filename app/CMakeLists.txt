@@ -13,5 +13,8 @@ if(STRAY_MPI)
   target_compile_definitions(stray_app PUBLIC STRAY_HAVE_MPI=1)
 endif()
 
+# The 6-element lens `stray bench` traces (assets/lenses/README.md).
+target_compile_definitions(stray_app PRIVATE STRAY_LENS_DIR="${CMAKE_SOURCE_DIR}/assets/lenses")
+
 add_executable(stray main.cpp)
 target_link_libraries(stray PRIVATE stray_app)

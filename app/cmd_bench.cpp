@@ -8,7 +8,11 @@
 //    (the adjoint's seconds are those of one run that gives all four angles);
 //  - thread_speedup: forward NEE at 30°, time on 1 thread / time on 2 threads;
 //  - full_curve_seconds: adjoint curve 0:90:0.5 to 5 % relative error at every point with
-//    PST ≥ 1e-9: a pilot run sizes the path count, then the full run; both are counted.
+//    PST ≥ 1e-9: a pilot run sizes the path count, then the full run; both are counted;
+//  - lens: forward focal PST at 10° and 30° (paths/s, all threads) through the ideal lens (f = 100 mm)
+//    and through the traced 6-element Double Gauss of assets/lenses (its barrel, mounts and edges
+//    generated, materials lambertian:0.04), both with the 3° × 6° field rectangle as the mask;
+//    ratio = traced / ideal (issue 14 asks ≥ 0.5).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -26,6 +30,8 @@
 #include "raytrace/pst_problem.h"
 #include "raytrace/scatter_frame.h"
 #include "raytrace/simple_scatter.h"
+#include "study/lens_setup.h"
+#include "study/pst_trace.h"
 
 namespace stray::app {
 namespace {
@@ -80,6 +86,38 @@ double best_of(int repeats, F&& f) {
 double fom(const raytrace::PstPoint& p, double seconds) {
   const double rel = p.pst.rel_error();
   return (rel > 0 && seconds > 0) ? 1.0 / (rel * rel * seconds) : 0.0;
+}
+
+// Forward focal paths/s through the ideal lens and through the traced Double Gauss.
+nlohmann::json lens_bench(const geometry::BaffleDesign& design, const raytrace::Scene& baffle_scene,
+                          std::uint64_t paths, std::uint64_t seed) {
+  const std::vector<raytrace::MaterialRule> rules = {raytrace::parse_material_rule("*=lambertian:0.04", "stray bench")};
+  const double r = design.spec.exit_radius_m;
+  const std::vector<raytrace::SourceDirection> dirs = {{deg_to_rad(10.0), 0.0}, {deg_to_rad(30.0), 0.0}};
+  raytrace::PstOptions opt;
+  opt.seed = seed;
+  opt.paths_per_angle = paths;
+  auto rate = [&](const raytrace::PstProblem& problem) {
+    const double t = best_of(2, [&] { raytrace::compute_pst(problem, dirs, raytrace::PstMethod::forward, opt); });
+    return static_cast<double>(paths * dirs.size()) / t;
+  };
+  auto rectangle = [](double f) {
+    return geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0)));
+  };
+  const double ideal = rate(study::pst_problem(baffle_scene, rules, raytrace::Receiver::focal_plane(r, 0.1, rectangle(0.1))));
+  const std::string file = std::string(STRAY_LENS_DIR) + "/double_gauss_US583336-2.zmx";
+  const study::LensSetup lens = study::load_lens(file, raytrace::TracedLensOptions{}, r);
+  const study::FocalScene focal = study::focal_scene_with_lens(design.mesh, lens, rules);
+  const double traced = rate(study::pst_problem(*focal.scene, focal.rules,
+                                                study::lens_receiver(lens, r, rectangle(lens.lens.efl_m)),
+                                                focal.first_lens_part));
+  return {{"lens_file", "assets/lenses/double_gauss_US583336-2.zmx"},
+          {"traced_surfaces", lens.lens.surfaces.size() - 1},
+          {"angles_deg", {10, 30}},
+          {"paths_per_angle", paths},
+          {"ideal_paths_per_s", ideal},
+          {"traced_paths_per_s", traced},
+          {"ratio", traced / ideal}};
 }
 
 void run_bench(const BenchOptions& o, const GlobalOptions& global) {
@@ -230,6 +268,8 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
                           return above ? m : 0.0;
                         }()}};
   }
+  log_info("bench: forward focal paths/s, ideal lens vs the traced 6-element Double Gauss");
+  j["lens"] = lens_bench(design, scene, count(200'000), global.seed);
   j["seconds"] = seconds_since(bench_start);
 
   if (o.json) {
@@ -258,6 +298,10 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
   fmt::print("  full curve 0:90:0.5       {:.2f} s (worst rel. error {:.4f} over {} points with PST >= {:g})\n",
              j["full_curve_seconds"].get<double>(), j["full_curve"]["worst_rel_err"].get<double>(),
              j["full_curve"]["points_above_floor"].get<std::size_t>(), o.pst_floor);
+  fmt::print("  focal forward, 10° + 30°  ideal lens {:.4g} paths/s, traced Double Gauss ({} surfaces) {:.4g} paths/s, "
+             "ratio {:.3f}\n",
+             j["lens"]["ideal_paths_per_s"].get<double>(), j["lens"]["traced_surfaces"].get<std::size_t>(),
+             j["lens"]["traced_paths_per_s"].get<double>(), j["lens"]["ratio"].get<double>());
 }
 
 void add_bench_command(CLI::App& parent, const GlobalOptions& global) {
