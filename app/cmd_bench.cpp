@@ -9,10 +9,10 @@
 //  - thread_speedup: forward NEE at 30°, time on 1 thread / time on 2 threads;
 //  - full_curve_seconds: adjoint curve 0:90:0.5 to 5 % relative error at every point with
 //    PST ≥ 1e-9: a pilot run sizes the path count, then the full run; both are counted;
-//  - lens: forward focal PST at 10° and 30° (paths/s, all threads) through the ideal lens (f = 100 mm)
-//    and through the traced 6-element Double Gauss of assets/lenses (its barrel, mounts and edges
-//    generated, materials lambertian:0.04), both with the 3° × 6° field rectangle as the mask;
-//    ratio = traced / ideal (issue 14 asks ≥ 0.5).
+//  - lens: forward focal PST at 10°, 30° and 60° (paths/s, all threads) through the ideal lens
+//    (f = 100 mm) and through the traced 6-element Double Gauss of assets/lenses (its barrel, mounts
+//    and edges generated, materials lambertian:0.04), both with the 3° × 6° field rectangle as the
+//    mask; ratio = traced / ideal per angle and over the three (issue 14 asks ≥ 0.5).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -88,36 +88,44 @@ double fom(const raytrace::PstPoint& p, double seconds) {
   return (rel > 0 && seconds > 0) ? 1.0 / (rel * rel * seconds) : 0.0;
 }
 
-// Forward focal paths/s through the ideal lens and through the traced Double Gauss.
+// Forward focal paths/s through the ideal lens and through the traced Double Gauss, per angle.
 nlohmann::json lens_bench(const geometry::BaffleDesign& design, const raytrace::Scene& baffle_scene,
                           std::uint64_t paths, std::uint64_t seed) {
   const std::vector<raytrace::MaterialRule> rules = {raytrace::parse_material_rule("*=lambertian:0.04", "stray bench")};
   const double r = design.spec.exit_radius_m;
-  const std::vector<raytrace::SourceDirection> dirs = {{deg_to_rad(10.0), 0.0}, {deg_to_rad(30.0), 0.0}};
   raytrace::PstOptions opt;
   opt.seed = seed;
   opt.paths_per_angle = paths;
-  auto rate = [&](const raytrace::PstProblem& problem) {
-    const double t = best_of(2, [&] { raytrace::compute_pst(problem, dirs, raytrace::PstMethod::forward, opt); });
-    return static_cast<double>(paths * dirs.size()) / t;
+  auto rate = [&](const raytrace::PstProblem& problem, double angle_deg) {
+    const std::vector<raytrace::SourceDirection> dir = {{deg_to_rad(angle_deg), 0.0}};
+    const double t = best_of(2, [&] { raytrace::compute_pst(problem, dir, raytrace::PstMethod::forward, opt); });
+    return static_cast<double>(paths) / t;
   };
   auto rectangle = [](double f) {
     return geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0)));
   };
-  const double ideal = rate(study::pst_problem(baffle_scene, rules, raytrace::Receiver::focal_plane(r, 0.1, rectangle(0.1))));
+  const raytrace::PstProblem ideal =
+      study::pst_problem(baffle_scene, rules, raytrace::Receiver::focal_plane(r, 0.1, rectangle(0.1)));
   const std::string file = std::string(STRAY_LENS_DIR) + "/double_gauss_US583336-2.zmx";
   const study::LensSetup lens = study::load_lens(file, raytrace::TracedLensOptions{}, r);
   const study::FocalScene focal = study::focal_scene_with_lens(design.mesh, lens, rules);
-  const double traced = rate(study::pst_problem(*focal.scene, focal.rules,
-                                                study::lens_receiver(lens, r, rectangle(lens.lens.efl_m)),
-                                                focal.first_lens_part));
+  const raytrace::PstProblem traced = study::pst_problem(
+      *focal.scene, focal.rules, study::lens_receiver(lens, r, rectangle(lens.lens.efl_m)), focal.first_lens_part);
+  nlohmann::json per_angle = nlohmann::json::object();
+  double t_ideal = 0, t_traced = 0;  // seconds per path, summed over the angles
+  for (double a : {10.0, 30.0, 60.0}) {
+    const double ri = rate(ideal, a), rt = rate(traced, a);
+    per_angle[fmt::format("{:g}", a)] = {{"ideal_paths_per_s", ri}, {"traced_paths_per_s", rt}, {"ratio", rt / ri}};
+    t_ideal += 1 / ri;
+    t_traced += 1 / rt;
+  }
   return {{"lens_file", "assets/lenses/double_gauss_US583336-2.zmx"},
           {"traced_surfaces", lens.lens.surfaces.size() - 1},
-          {"angles_deg", {10, 30}},
           {"paths_per_angle", paths},
-          {"ideal_paths_per_s", ideal},
-          {"traced_paths_per_s", traced},
-          {"ratio", traced / ideal}};
+          {"by_angle", per_angle},
+          {"ideal_paths_per_s", 3 / t_ideal},
+          {"traced_paths_per_s", 3 / t_traced},
+          {"ratio", t_ideal / t_traced}};
 }
 
 void run_bench(const BenchOptions& o, const GlobalOptions& global) {
@@ -298,9 +306,12 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
   fmt::print("  full curve 0:90:0.5       {:.2f} s (worst rel. error {:.4f} over {} points with PST >= {:g})\n",
              j["full_curve_seconds"].get<double>(), j["full_curve"]["worst_rel_err"].get<double>(),
              j["full_curve"]["points_above_floor"].get<std::size_t>(), o.pst_floor);
-  fmt::print("  focal forward, 10° + 30°  ideal lens {:.4g} paths/s, traced Double Gauss ({} surfaces) {:.4g} paths/s, "
-             "ratio {:.3f}\n",
-             j["lens"]["ideal_paths_per_s"].get<double>(), j["lens"]["traced_surfaces"].get<std::size_t>(),
+  fmt::print("  focal forward paths/s: ideal lens vs the traced Double Gauss ({} surfaces)\n",
+             j["lens"]["traced_surfaces"].get<std::size_t>());
+  for (const auto& [angle, v] : j["lens"]["by_angle"].items())
+    fmt::print("    {:>4}°  {:12.4g}  {:12.4g}  ratio {:.3f}\n", angle, v["ideal_paths_per_s"].get<double>(),
+               v["traced_paths_per_s"].get<double>(), v["ratio"].get<double>());
+  fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f}\n", j["lens"]["ideal_paths_per_s"].get<double>(),
              j["lens"]["traced_paths_per_s"].get<double>(), j["lens"]["ratio"].get<double>());
 }
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
+#include "app/lens_options.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/output_file.h"
@@ -51,9 +52,7 @@ struct PstOptionsCli {
   int max_order = 6;
   bool json = false;
   std::optional<double> field_edge_deg, exclusion_deg;  // --plot markers (field edge default: from the field)
-  // The traced lens (--lens) and its placement.
-  std::string lens, image_plane = "file";
-  double wavelength_nm = 550.0, detector_reflectance = 0.03, lens_gap_mm = 1.0;
+  LensFlags lens;  // --lens and its placement
 };
 
 // Everything one trace needs, from the flags alone (--baffle) or from a scenario with the flags
@@ -72,32 +71,6 @@ struct PstJob {
   double aperture_radius_mm = 0.0, focal_length_mm = 0.0;
   std::optional<study::LensSetup> lens;  // --lens / optics.model = "lens": the traced lens
 };
-
-// The traced lens's options from the flags, over `base` (the defaults or the scenario's).
-raytrace::TracedLensOptions lens_options(const PstOptionsCli& o, const std::function<bool(const char*)>& given,
-                                         raytrace::TracedLensOptions base) {
-  if (given("--wavelength-nm")) {
-    if (!(o.wavelength_nm >= 200 && o.wavelength_nm <= 20000))
-      throw_input_error("--wavelength-nm {}: outside 200 … 20000 nm", o.wavelength_nm);
-    base.wavelength_m = o.wavelength_nm * 1e-9;
-  }
-  if (given("--detector-reflectance")) {
-    if (!(o.detector_reflectance >= 0 && o.detector_reflectance < 1))
-      throw_input_error("--detector-reflectance {}: outside [0, 1)", o.detector_reflectance);
-    base.detector_reflectance = o.detector_reflectance;
-  }
-  if (given("--lens-gap-mm")) {
-    if (!(o.lens_gap_mm >= 0 && std::isfinite(o.lens_gap_mm))) throw_input_error("--lens-gap-mm {}: must be ≥ 0", o.lens_gap_mm);
-    base.gap_m = o.lens_gap_mm * kMmToM;
-  }
-  if (given("--image-plane")) raytrace::parse_image_plane(o.image_plane, "--image-plane", base);
-  return base;
-}
-
-void refuse_lens_flags_without_lens(const std::function<bool(const char*)>& given) {
-  for (const char* flag : {"--wavelength-nm", "--image-plane", "--detector-reflectance", "--lens-gap-mm"})
-    if (given(flag)) throw_input_error("{}: applies to a traced lens only (give --lens FILE, or a scenario with optics.model = \"lens\")", flag);
-}
 
 raytrace::PstMethod parse_method(const std::string& name) {
   if (name == "forward-analog") return raytrace::PstMethod::forward_analog;
@@ -141,11 +114,11 @@ PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const cha
     throw_input_error("--material: no material rule given; map every part, e.g. --material '*=lambertian:0.04'");
   for (const auto& m : o.materials) job.rules.push_back(raytrace::parse_material_rule(m, "--material"));
   check_optics(o.aperture_radius_mm, o.focal_length_mm);
-  if (!o.lens.empty()) {
-    if (o.receiver != "focal") throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens);
+  if (!o.lens.lens.empty()) {
+    if (o.receiver != "focal") throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens.lens);
     if (given("--focal-length-mm"))
-      throw_input_error("--focal-length-mm: the traced lens (--lens {}) has its own EFL; drop the flag", o.lens);
-    job.lens = study::load_lens(o.lens, lens_options(o, given, {}), o.aperture_radius_mm * kMmToM);
+      throw_input_error("--focal-length-mm: the traced lens (--lens {}) has its own EFL; drop the flag", o.lens.lens);
+    job.lens = study::load_lens(o.lens.lens, lens_options(o.lens, given, {}), o.aperture_radius_mm * kMmToM);
     job.focal_length_mm = job.lens->lens.efl_m * kMToMm;
   } else {
     refuse_lens_flags_without_lens(given);
@@ -194,19 +167,18 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   job.focal_length_mm = given("--focal-length-mm") ? o.focal_length_mm : setup.focal_length_m * kMToMm;
   check_optics(job.aperture_radius_mm, job.focal_length_mm);
   // The traced lens: --lens, or the scenario's (optics.model = "lens"), with the flags over its keys.
-  const std::string lens_file = given("--lens") ? o.lens : setup.lens ? setup.lens->file : std::string();
+  const std::string lens_file = given("--lens") ? o.lens.lens : setup.lens ? setup.lens->file : std::string();
   if (!lens_file.empty() && o.receiver == "focal") {
     if (given("--focal-length-mm"))
       throw_input_error("--focal-length-mm: the traced lens ({}) has its own EFL; drop the flag", lens_file);
-    const bool same = setup.lens && !given("--lens") && !given("--wavelength-nm") && !given("--image-plane") &&
-                      !given("--detector-reflectance") && !given("--lens-gap-mm") && !given("--aperture-radius-mm");
+    const bool same = setup.lens && !given("--lens") && !lens_placement_given(given) && !given("--aperture-radius-mm");
     job.lens = same ? *setup.lens
-                    : study::load_lens(lens_file, lens_options(o, given, setup.lens ? setup.lens->lens.options
+                    : study::load_lens(lens_file, lens_options(o.lens, given, setup.lens ? setup.lens->lens.options
                                                                                      : raytrace::TracedLensOptions{}),
                                        job.aperture_radius_mm * kMmToM);
     job.focal_length_mm = job.lens->lens.efl_m * kMToMm;
   } else if (given("--lens")) {
-    throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens);
+    throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens.lens);
   } else if (!setup.lens) {
     refuse_lens_flags_without_lens(given);
   }
@@ -254,23 +226,7 @@ nlohmann::json json_of(const raytrace::PstCurve& curve, const PstJob& job, const
     j["scenario"] = scenario;
     j["baffle"] = job.mesh_label;
   }
-  if (job.lens) {
-    const raytrace::TracedLens& l = job.lens->lens;
-    nlohmann::json traced = nlohmann::json::array();
-    for (const auto& surface : l.surfaces) traced.push_back(surface.name);
-    j["lens"] = {{"file", job.lens->file},
-                 {"name", l.name},
-                 {"wavelength_nm", l.options.wavelength_m * 1e9},
-                 {"efl_mm", l.efl_m * kMToMm},
-                 {"bfl_mm", l.bfl_m * kMToMm},
-                 {"image_plane", raytrace::image_plane_name(l.options)},
-                 {"image_defocus_mm", l.image_defocus_m * kMToMm},
-                 {"first_vertex_z_mm", l.first_vertex_z_m * kMToMm},
-                 {"detector_z_mm", l.detector_z_m * kMToMm},
-                 {"detector_reflectance", l.options.detector_reflectance},
-                 {"barrel_radius_mm", l.barrel_radius_m * kMToMm},
-                 {"traced_surfaces", traced}};
-  }
+  if (job.lens) j["lens"] = study::traced_lens_json(*job.lens);
   if (job.receiver.kind() != raytrace::Receiver::Kind::exit) {
     j["focal_length_mm"] = job.focal_length_mm;
     j["mask"] = job.receiver.mask().describe();
@@ -433,22 +389,7 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--field-edge-deg", o->field_edge_deg,
                   "--plot: off-axis angle of the field edge marker, deg (default: edge of the field/mask along psi)");
   cmd->add_option("--exclusion-deg", o->exclusion_deg, "--plot: mark this exclusion angle, deg (default: not drawn)");
-  cmd->add_option("--lens", o->lens,
-                  "Trace this lens prescription (TOML lens file or Zemax .zmx, docs/cli.md) behind the exit disk instead of "
-                  "the ideal lens (--receiver focal): exact refraction, Fresnel ghosts, its edges and barrel as parts "
-                  "(lens_edge_K, lens_mount_K, stop, barrel; default material lambertian:0.05 unless a --material rule "
-                  "matches them); the mask scales with its EFL");
-  cmd->add_option("--wavelength-nm", o->wavelength_nm, "Wavelength of the traced lens, nm (glass indices and Fresnel)")
-      ->capture_default_str();
-  cmd->add_option("--image-plane", o->image_plane,
-                  "Detector plane of the traced lens: file (the lens file's last thickness), paraxial, best-focus, or a "
-                  "distance in mm behind the last vertex")
-      ->capture_default_str();
-  cmd->add_option("--detector-reflectance", o->detector_reflectance,
-                  "Specular reflectance of the detector (detector → lens → detector ghosts)")
-      ->capture_default_str();
-  cmd->add_option("--lens-gap-mm", o->lens_gap_mm, "Gap from the exit plane z = 0 to the first lens surface, mm")
-      ->capture_default_str();
+  add_lens_flags(*cmd, o->lens, "--receiver focal");
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->callback([o, cmd, &global] {
     run_pst(*o, [cmd](const char* flag) { return cmd->count(flag) > 0; }, global);

@@ -26,6 +26,7 @@
 #include "albedo/earth_source.h"
 #include "albedo/entrance_irradiance.h"
 #include "app/command_registry.h"
+#include "app/lens_options.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/units.h"
@@ -37,6 +38,8 @@
 #include "raytrace/focal_map.h"
 #include "raytrace/material_map.h"
 #include "raytrace/scene.h"
+#include "study/focal_raster.h"
+#include "study/lens_setup.h"
 #include "study/pst_trace.h"
 #include "study/run_setup.h"
 #include "study/scenario.h"
@@ -63,6 +66,8 @@ struct RenderOptions {
   std::string source = "earth";  // earth | sun
   CLI::Option* max_order_opt = nullptr;
   CLI::Option* rays_opt = nullptr;
+  LensFlags lens;  // --pst-map --lens: through a traced lens
+  std::function<bool(const char*)> given;
   static constexpr std::uint64_t kScenarioRays = 1'000'000;  // --scenario default: most paths never reach the map
 };
 
@@ -97,22 +102,6 @@ std::pair<double, double> parse_pair(const std::string& text, const std::string&
   }
 }
 
-// A log colour scale needs two distinct positive values; a map whose light all sits in pixels of
-// one value (e.g. the direct spot of a bare tube in one pixel) gets three decades below it.
-void fit_single_valued_range(const plot::FocalRaster& raster, double f_m, plot::FocalMapStyle& style) {
-  const plot::FocalRasterCalibration pre = plot::calibration_of(raster, f_m);
-  if (!style.range_w_m2 && pre.max_w_m2 > 0 && !(pre.max_w_m2 > pre.min_positive_w_m2))
-    style.range_w_m2 = std::pair{pre.max_w_m2 * 1e-3, pre.max_w_m2};
-}
-
-plot::FocalRaster raster_of(const raytrace::FocalMapResult& map) {
-  const raytrace::FocalMapSpec& spec = map.spec;
-  plot::FocalRaster raster = plot::FocalRaster::zeros(spec.cols, spec.rows, spec.width_m, spec.height_m);
-  if (map.irradiance_w_m2.empty()) return raster;
-  for (int row = 0; row < spec.rows; ++row)
-    for (int col = 0; col < spec.cols; ++col) raster.irradiance_w_m2(row, col) = static_cast<float>(map.at(row, col));
-  return raster;
-}
 
 void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   namespace fs = std::filesystem;
@@ -136,7 +125,15 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   const cv::Size size = plot::parse_plot_size(o.size, "--size");
   std::vector<raytrace::MaterialRule> rules;
   for (const auto& m : o.materials) rules.push_back(raytrace::parse_material_rule(m, "--material"));
-  const double f_m = o.focal_length_mm * kMmToM;
+  std::optional<study::LensSetup> lens;
+  if (!o.lens.lens.empty()) {
+    if (o.given("--focal-length-mm"))
+      throw_input_error("--focal-length-mm: the traced lens (--lens {}) has its own EFL; drop the flag", o.lens.lens);
+    lens = study::load_lens(o.lens.lens, lens_options(o.lens, o.given, {}), o.aperture_radius_mm * kMmToM);
+  } else {
+    refuse_lens_flags_without_lens(o.given);
+  }
+  const double f_m = lens ? lens->lens.efl_m : o.focal_length_mm * kMmToM;
   const geometry::FocalMask mask = nslit_mask(o, f_m);
 
   // Automatic size: the slit pattern with a 25 % margin, or the direct spot −f·tanθ with the same.
@@ -146,9 +143,15 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
       o.size_mm > 0 ? o.size_mm * kMmToM : 1.25 * std::max(slit_extent_m, 2 * f_m * std::tan(deg_to_rad(theta)));
 
   const geometry::Mesh mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
-  const raytrace::Scene scene(mesh);
+  std::optional<study::FocalScene> lens_scene;
+  std::optional<raytrace::Scene> baffle_scene;
+  if (lens) lens_scene = study::focal_scene_with_lens(mesh, *lens, rules);
+  else baffle_scene.emplace(mesh);
+  const double r_m = o.aperture_radius_mm * kMmToM;
   const raytrace::PstProblem problem =
-      study::pst_problem(scene, rules, raytrace::Receiver::focal_plane(o.aperture_radius_mm * kMmToM, f_m, mask));
+      lens ? study::pst_problem(*lens_scene->scene, lens_scene->rules, study::lens_receiver(*lens, r_m, mask),
+                                lens_scene->first_lens_part)
+           : study::pst_problem(*baffle_scene, rules, raytrace::Receiver::focal_plane(r_m, f_m, mask));
   raytrace::PstOptions options;
   options.paths_per_angle = o.rays;
   options.max_order = o.max_order;
@@ -161,7 +164,7 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
     return raytrace::estimate_focal_map(problem, dir, run, spec);
   });
 
-  const plot::FocalRaster raster = raster_of(map);
+  const plot::FocalRaster raster = study::raster_of(map);
   plot::FocalMapStyle style;
   style.title = o.title.empty() ? fmt::format("{}: θ = {:g}°, ψ = {:g}°, {} rays", fs::path(o.baffle).filename().string(),
                                               theta, o.psi_deg, o.rays)
@@ -170,7 +173,7 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   style.focal_length_m = f_m;
   style.mask = mask;
   style.range_w_m2 = range;
-  fit_single_valued_range(raster, f_m, style);
+  study::fit_single_valued_range(raster, f_m, style);
   if (o.dynamic_range_decades > 0) style.dynamic_range_decades = o.dynamic_range_decades;
   const std::string description =
       fmt::format("a collimated source at theta = {:g} deg, psi = {:g} deg with E_in = 1 W/m2 on a plane normal to it "
@@ -235,7 +238,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   const albedo::EarthSource& source = traced.source;
   const albedo::SunView& sun_seen = traced.sun_seen;
 
-  const plot::FocalRaster raster = raster_of(map);
+  const plot::FocalRaster raster = study::raster_of(map);
   plot::FocalMapStyle style;
   style.title = o.title.empty()
                     ? (sun ? fmt::format("Sun at θ = {:.4g}°, ψ = {:.4g}° (H = {:g} km, φ = {:g}°), {:.3g} rays",
@@ -249,7 +252,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   style.focal_length_m = f_m;
   style.mask = setup.focal_mask;
   style.range_w_m2 = range;
-  fit_single_valued_range(raster, f_m, style);
+  study::fit_single_valued_range(raster, f_m, style);
   if (o.dynamic_range_decades > 0) style.dynamic_range_decades = o.dynamic_range_decades;
   const std::string description = sun ? fmt::format(
       "the Sun of the albedo case of {}: altitude {:g} km, mounting elevation {:g} deg, Sun at (theta_sun, Phi_sun) = "
@@ -391,6 +394,8 @@ void add_render_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--aperture-radius-mm", o->aperture_radius_mm, "--pst-map: lens clear radius R, mm")
       ->capture_default_str();
   cmd->add_option("--focal-length-mm", o->focal_length_mm, "--pst-map: focal length f, mm")->capture_default_str();
+  add_lens_flags(*cmd, o->lens, "--pst-map");
+  o->given = [cmd](const char* flag) { return cmd->count(flag) > 0; };
   cmd->callback([o, &global] {
     if (o->pst_map) run_pst_map(*o, global);
     else if (!o->scenario.empty()) run_scenario_map(*o, global);

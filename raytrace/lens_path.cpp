@@ -133,9 +133,8 @@ EntranceLink sample_entrance(const Scene& scene, const Eigen::Vector3d& p, Rng& 
   const Eigen::Vector3d n = s.normal_up(target);
   const double cos_y = -link.direction.dot(n);
   if (!(cos_y > 0)) return link;  // the surface must be met from above (the object side)
-  // The target must be where the ray first meets the surface (a ray can cross a cap twice).
-  const auto first = intersect_optical(s, p, link.direction, 0.0, link.distance_m * (1 + 1e-9));
-  if (!first || std::abs(*first - link.distance_m) > 1e-9 * link.distance_m + 1e-12) return link;
+  // The caller accepts the connection only where its ray first meets anything at the target (a
+  // ray can cross a cap twice): the density is then that of the first crossing, as entrance_pdf.
   link.factor = cos_y * kPi * a * a / (std::abs(n.z()) * link.distance_m * link.distance_m);
   link.valid = true;
   return link;

@@ -80,10 +80,10 @@ void optical_intersect(const RTCIntersectFunctionNArguments* args) {
     const auto t = intersect_optical(*s, r.origin_m, r.direction, r.tnear_m, tfar);
     if (!t) continue;
     RTCRayN_tfar(ray, args->N, i) = static_cast<float>(*t);
-    const Eigen::Vector3d n = s->normal_up(r.origin_m + *t * r.direction);
-    RTCHitN_Ng_x(hit, args->N, i) = static_cast<float>(n.x());
-    RTCHitN_Ng_y(hit, args->N, i) = static_cast<float>(n.y());
-    RTCHitN_Ng_z(hit, args->N, i) = static_cast<float>(n.z());
+    // Scene::intersect computes the exact normal of the hit that wins; Ng is not used.
+    RTCHitN_Ng_x(hit, args->N, i) = 0.0f;
+    RTCHitN_Ng_y(hit, args->N, i) = 0.0f;
+    RTCHitN_Ng_z(hit, args->N, i) = 1.0f;
     RTCHitN_u(hit, args->N, i) = 0.0f;
     RTCHitN_v(hit, args->N, i) = 0.0f;
     RTCHitN_primID(hit, args->N, i) = args->primID;

@@ -1,5 +1,6 @@
 #include "study/lens_setup.h"
 
+#include "core/units.h"
 #include "optics/lens_file.h"
 #include "raytrace/scene.h"
 
@@ -31,6 +32,24 @@ FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& 
   f.scene = std::make_unique<raytrace::Scene>(mesh, lens.lens.surfaces);
   f.rules = rules_with_lens_defaults(rules);
   return f;
+}
+
+nlohmann::json traced_lens_json(const LensSetup& lens) {
+  const raytrace::TracedLens& l = lens.lens;
+  nlohmann::json traced = nlohmann::json::array();
+  for (const auto& surface : l.surfaces) traced.push_back(surface.name);
+  return {{"file", lens.file},
+          {"name", l.name},
+          {"wavelength_nm", l.options.wavelength_m * 1e9},
+          {"efl_mm", l.efl_m * kMToMm},
+          {"bfl_mm", l.bfl_m * kMToMm},
+          {"image_plane", raytrace::image_plane_name(l.options)},
+          {"image_defocus_mm", l.image_defocus_m * kMToMm},
+          {"first_vertex_z_mm", l.first_vertex_z_m * kMToMm},
+          {"detector_z_mm", l.detector_z_m * kMToMm},
+          {"detector_reflectance", l.options.detector_reflectance},
+          {"barrel_radius_mm", l.barrel_radius_m * kMToMm},
+          {"traced_surfaces", traced}};
 }
 
 raytrace::Receiver lens_receiver(const LensSetup& lens, double exit_radius_m, const geometry::FocalMask& mask) {

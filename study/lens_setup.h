@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "geometry/focal_mask.h"
 #include "geometry/mesh.h"
 #include "optics/prescription.h"
@@ -44,6 +46,9 @@ struct FocalScene {
 };
 FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& lens,
                                  const std::vector<raytrace::MaterialRule>& rules);
+
+// The placed lens as `stray pst --json` states it ({file, name, wavelength_nm, efl_mm, …}).
+nlohmann::json traced_lens_json(const LensSetup& lens);
 
 // The traced lens's receiver: the exit disk of radius exit_radius_m for next-event estimation, the
 // mask (already built at the lens's EFL) on its detector.

@@ -8,6 +8,8 @@
 //    its lens_file at its wavelength (EFL equal to inspecting the file at that wavelength);
 //  - `stray run` of that scenario (--quick) writes summary.json with the lens block, the report's
 //    by-mechanism table and the lens-layout picture;
+//  - `stray render --pst-map --lens` of a star at 1° through the achromat puts the brightest pixel
+//    of the float TIFF at x = −EFL·tan 1° (the star's spot, within a pixel and the lens's distortion);
 //  - bad input exits 2 naming the flag or key and leaves no file behind: --lens without --receiver
 //    focal, a lens flag without a lens, a missing lens file, a bad --image-plane, a detector
 //    reflectance ≥ 1, model = "lens" without lens_file, focal_length_mm beside model = "lens", lens
@@ -19,6 +21,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli/cli_run.h"
 
@@ -114,6 +118,21 @@ TEST(LensCli, ScenarioWithALensInspectsAndRuns) {
   EXPECT_NE(report.find("by mechanism"), std::string::npos);
   EXPECT_NE(report.find("lens (traced)"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "out" / "lens_layout.png"));
+}
+
+TEST(LensCli, RenderedStarLandsAtEflTanTheta) {
+  const fs::path dir = scratch();
+  const CliRun r = run(dir, "render --pst-map --baffle " + q(kBaffle) + " --material '*=lambertian:0.04' --theta-deg 1 " +
+                                "--lens " + q(kDoublet) + " --rays 100000 --size-mm 8 --pixels 400 --out star.png --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat map = cv::imread((dir / "star.tiff").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(map.type(), CV_32F);
+  cv::Point peak;
+  cv::minMaxLoc(map, nullptr, nullptr, nullptr, &peak);
+  const double px_mm = 8.0 / 400, x_mm = -4.0 + (peak.x + 0.5) * px_mm, y_mm = 4.0 - (peak.y + 0.5) * px_mm;
+  const double efl = nlohmann::json::parse(run(dir, "optics inspect " + q(kDoublet) + " --wavelength-nm 550 --json").out)["efl_mm"];
+  EXPECT_NEAR(x_mm, -efl * std::tan(1.0 * M_PI / 180), 1.5 * px_mm);
+  EXPECT_NEAR(y_mm, 0.0, 1.5 * px_mm);
 }
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
