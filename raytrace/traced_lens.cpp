@@ -46,25 +46,35 @@ std::string image_plane_name(const TracedLensOptions& o) {
   return "?";
 }
 
-TracedLens place_lens(const optics::Prescription& lens, const TracedLensOptions& options, double exit_radius_m) {
-  const std::string& at = lens.source.empty() ? lens.name : lens.source;
+TracedLens place_lens(const optics::Prescription& given_lens, const TracedLensOptions& options, double exit_radius_m) {
+  const std::string& at = given_lens.source.empty() ? given_lens.name : given_lens.source;
   if (!(options.detector_reflectance >= 0.0 && options.detector_reflectance < 1.0))
     throw_input_error("{}: detector reflectance {} outside [0, 1)", at, options.detector_reflectance);
   if (!(options.gap_m >= 0.0 && std::isfinite(options.gap_m)))
     throw_input_error("{}: lens gap {} mm must be ≥ 0", at, options.gap_m * kMToMm);
-  if (lens.has_mirror()) throw_input_error("{}: a catadioptric lens (a mirror surface) is not traced yet", at);
-  for (std::size_t i = 0; i < lens.surfaces.size(); ++i)
-    if (!lens.surfaces[i].semi_diameter_m)
-      throw_input_error("{}: surface {} has no semi-diameter; the traced lens needs every clear aperture "
-                        "(DIAM in a .zmx, semi_diameter_mm in a TOML lens)", at, i + 1);
+  if (given_lens.has_mirror()) throw_input_error("{}: a catadioptric lens (a mirror surface) is not traced yet", at);
   const double wl = options.wavelength_m;
-  const optics::ParaxialResult para = optics::analyse_paraxial(lens, wl);
+  const optics::ParaxialResult para = optics::analyse_paraxial(given_lens, wl);
+  // A surface without a semi-diameter (a .zmx without DIAM) gets the paraxial automatic one: the
+  // marginal ray's height plus the chief ray's at the file's largest field (none: the axis only),
+  // 5 % wider, as OpticStudio sizes automatic apertures to pass the beam.
+  optics::Prescription lens = given_lens;
+  const double field = given_lens.max_field_angle_rad.value_or(0.0);
+  for (std::size_t i = 0; i < lens.surfaces.size(); ++i)
+    if (!lens.surfaces[i].semi_diameter_m) {
+      const double h = std::abs(para.marginal_heights_m.at(i)) + std::abs(para.chief_heights_m_per_rad.at(i) * std::tan(field));
+      if (!(h > 0 && std::isfinite(h)))
+        throw_input_error("{}: surface {} has no semi-diameter and no beam to size it from (DIAM in a .zmx, "
+                          "semi_diameter_mm in a TOML lens)", at, i + 1);
+      lens.surfaces[i].semi_diameter_m = 1.05 * h;
+    }
   if (!(para.efl_m > 0 && std::isfinite(para.efl_m)))
     throw_input_error("{}: EFL {:.6g} mm at {:.6g} nm; only a positive (imaging) lens can be traced", at,
                       para.efl_m * kMToMm, wl * 1e9);
 
   TracedLens t;
   t.name = lens.name;
+  t.prescription = lens;
   t.options = options;
   t.efl_m = para.efl_m;
   t.bfl_m = para.bfl_m;

@@ -42,6 +42,7 @@ std::string image_plane_name(const TracedLensOptions& options);
 
 struct TracedLens {
   std::string name;
+  optics::Prescription prescription;     // as traced: missing semi-diameters filled in (place_lens)
   TracedLensOptions options;
   std::vector<OpticalSurface> surfaces;  // the refracting surfaces in order, then the detector
   geometry::Mesh mechanics;              // empty when options.mechanics is false
@@ -58,9 +59,10 @@ struct TracedLens {
   const OpticalSurface& detector() const { return surfaces.back(); }
 };
 
-// InputError (naming the lens file) for a lens that cannot be traced: a mirror, a missing
-// semi-diameter, a non-positive EFL, a detector in front of the last lens point, a reflectance
-// outside [0, 1).
+// InputError (naming the lens file) for a lens that cannot be traced: a mirror, a non-positive EFL,
+// a detector in front of the last lens point, a reflectance outside [0, 1). A surface without a
+// semi-diameter gets the paraxial automatic one: 1.05 × (|marginal height| + |chief height| at the
+// file's largest field, none: on axis only).
 TracedLens place_lens(const optics::Prescription& lens, const TracedLensOptions& options, double exit_radius_m);
 
 }  // namespace stray::raytrace

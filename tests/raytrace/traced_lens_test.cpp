@@ -309,10 +309,15 @@ TEST(TracedLens, BitIdenticalForAnyThreadCount) {
   }
 }
 
-TEST(TracedLens, UntraceableLensesAreInputErrors) {
+TEST(TracedLens, AutomaticApertureAndUntraceableLensesAreInputErrors) {
+  // A missing semi-diameter gets the paraxial automatic one (on axis: 1.05 × the marginal height).
   optics::Prescription no_sd = singlet();
   no_sd.surfaces[1].semi_diameter_m.reset();
-  EXPECT_THROW(place_lens(no_sd, {}, 0.01), stray::InputError);
+  TracedLensOptions bare;
+  bare.mechanics = false;
+  const TracedLens automatic = place_lens(no_sd, bare, 0.01);
+  const optics::ParaxialResult para = optics::analyse_paraxial(no_sd, kWavelength);
+  EXPECT_NEAR(automatic.surfaces[1].radius_m, 1.05 * std::abs(para.marginal_heights_m[1]), 1e-15);
   TracedLensOptions bad;
   bad.detector_reflectance = 1.5;
   EXPECT_THROW(place_lens(singlet(), bad, 0.01), stray::InputError);
