@@ -18,7 +18,9 @@ struct PathContext {
 
 // Trace one path starting with `ray` (sampled on its source disk) and fold its scores into the
 // block tally: trace_ideal_path for the exit and ideal-lens receivers, trace_lens_path for a
-// traced lens; trace_path picks by the receiver.
+// traced lens; trace_path picks by the receiver. Through a traced lens, direct light is split at
+// partial reflections up to PstOptions::max_ghost_order (lens_path.cpp): a path's branches all draw
+// from `rng` in a fixed order and fold into one path score.
 void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally);
 void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally);
 inline void trace_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
@@ -31,7 +33,8 @@ inline void trace_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
 // The specular chain through the optics (raytrace/lens_path.cpp): from `ray`, every refraction,
 // Fresnel or total internal reflection (raytrace/dielectric_interface.h) and detector reflection is
 // followed until the chain meets a mesh part, the detector absorbs it, it escapes, or it exceeds
-// kMaxOpticalEvents (truncated). `reflected` is set when any reflection happened.
+// kMaxOpticalEvents (truncated). `reflected` is set when any reflection happened. Every event is a
+// roulette (one draw; the ghost splitting of trace_lens_path uses the same chain internally, split).
 // Both receiver-side next-event techniques of lens_path.cpp are recognised on a chain's first
 // segment: first_part (the lens's first surface) and first_on_detector.
 inline constexpr int kMaxOpticalEvents = 200;
@@ -43,7 +46,7 @@ struct ChainEnd {
   int first_part = -1;         // the part the chain's first segment met (-1: none), and where
   double first_distance_m = 0.0;
   bool first_on_detector = false;  // the chain's first segment ended on the detector, absorbed there
-  int events = 0;                  // Kind::mesh: optical events on the way
+  int events = 0;                  // optical events on the way (Kind::mesh: before the mesh hit)
 };
 ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected);
 

@@ -1,7 +1,8 @@
 // Forward paths through a traced lens (raytrace/traced_lens.h, docs/model.md §5).
 //
 // A path is a sequence of specular chains (refractions and reflections at optical surfaces and at
-// the detector, raytrace/dielectric_interface.h; no weight change: the Fresnel choice is a roulette)
+// the detector, raytrace/dielectric_interface.h; no weight change: the Fresnel choice is a roulette,
+// but for the ghost splitting of direct light below)
 // joined at mesh vertices (baffle and lens mechanical parts) where the scatter models act as in the
 // ideal-lens path. A chain that the detector absorbs inside the mask scores the path's throughput.
 // Next-event estimation at a non-specular vertex aims at a point of the lens's first surface (uniform
@@ -13,7 +14,23 @@
 // of the mask on the detector (a shadow ray; the detector absorbs 1 − R_det of it), shared in the
 // same way with a BSDF segment that ends on the detector. Chains that start with neither (through
 // a lens element, or via a baffle mirror) are not sampled by NEE and score in full.
+//
+// Ghost splitting (PstOptions::max_ghost_order = K). A ghost of direct light takes two or more
+// reflections of a few percent each, so a roulette samples it in ~R² of the paths. Instead, while a
+// path has not scattered (order 0) and has taken fewer than K partial reflections, every partial
+// reflection (0 < R < 1: uncoated Fresnel, a coating's R, the detector's R_det for light travelling
+// down) is split deterministically: the path goes on transmitted (at the detector: absorbed) with
+// throughput·(1 − R), and a reflected branch with throughput·R and one reflection more is traced
+// too, as a full path state (it may scatter, connect by NEE, be rouletted); total internal
+// reflection (R = 1) does not split and does not count. Beyond K reflections, after a scatter, and
+// on every NEE connection's chain the roulette acts as before. Branches wait on an explicit stack
+// and are traced last in first out, drawing from the path's own Rng: the result depends on the
+// path index alone. Each branch books its own throughput in the energy ledger (a split conserves
+// it exactly), and the path's score is the sum over its branches (one add_path per source path).
+// K = 0 is the pure roulette.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/units.h"
 #include "raytrace/dielectric_interface.h"
@@ -22,11 +39,49 @@
 
 namespace stray::raytrace {
 
-ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected) {
+namespace {
+
+// Both outcomes of an event at an interface, as sample_interface (raytrace/dielectric_interface.h)
+// computes them, without its draw: for splitting.
+struct InterfaceFork {
+  Eigen::Vector3d reflected, transmitted;
+  double reflectance = 0.0;  // 1 under total internal reflection
+  bool total_internal = false;
+};
+
+InterfaceFork fork_interface(const Eigen::Vector3d& d, const Eigen::Vector3d& normal_up, double index_above,
+                             double index_below, double coating_reflectance) {
+  const bool from_above = d.dot(normal_up) < 0.0;
+  const Eigen::Vector3d n = from_above ? normal_up : Eigen::Vector3d(-normal_up);
+  const double n1 = from_above ? index_above : index_below;
+  const double n2 = from_above ? index_below : index_above;
+  const double cos_i = std::min(1.0, -d.dot(n));
+  InterfaceFork f;
+  f.reflected = reflect(d, n).normalized();
+  if (!refract(d, n, n1 / n2, f.transmitted)) {
+    f.total_internal = true;
+    f.reflectance = 1.0;
+  } else {
+    f.reflectance = coating_reflectance >= 0.0 ? coating_reflectance : fresnel_reflectance(cos_i, n1, n2);
+  }
+  return f;
+}
+
+// The specular chain of follow_optics, resumable and optionally split. `end` holds the chain's
+// progress (events so far, its first segment's record; a default ChainEnd starts a new chain) and
+// receives its end. With `split` false every event is a roulette (as follow_optics documents). With
+// `split` true a partial reflection (0 < R < 1: Fresnel, coating, or the detector's R_det for light
+// travelling down) draws nothing: the chain goes on with the transmitted (detector: absorbed) part,
+// `throughput` × (1 − R), and `branch(reflected_ray, throughput·R, progress)` is told of the
+// reflected part (progress: the chain's record after this event). R = 1 (total internal reflection,
+// a fully reflecting coating or detector) reflects and R = 0 transmits, both without a draw.
+template <class Branch>
+void follow_chain(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected, ChainEnd& end, bool split,
+                  double& throughput, Branch&& branch) {
   const Scene& scene = *problem.scene;
   const Receiver& receiver = problem.receiver;
-  ChainEnd end;
-  for (int events = 0;; ++events) {
+  for (;; ++end.events) {
+    const int events = end.events;
     const Hit hit = scene.intersect(ray);
     if (events == 0) {
       end.first_part = hit.part;
@@ -34,39 +89,74 @@ ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& refl
     }
     if (!hit.valid()) {
       end.kind = ChainEnd::Kind::escaped;
-      return end;
+      return;
     }
     const OpticalSurface* surface = scene.optical(hit.part);
     if (!surface) {
       end.kind = ChainEnd::Kind::mesh;
       end.hit = hit;
-      end.events = events;
-      return end;
+      return;
     }
     if (events >= kMaxOpticalEvents) {
       end.kind = ChainEnd::Kind::truncated;
-      return end;
+      return;
     }
     const Eigen::Vector3d p = ray.origin_m + hit.distance_m * ray.direction;
     if (surface->kind == OpticalSurface::Kind::detector) {
       const double r_det = surface->reflectance.value_or(0.0);
-      if (ray.direction.z() < 0.0 && rng.uniform() < r_det) {
-        reflected = true;
-        ray = Ray{p, reflect(ray.direction, Eigen::Vector3d::UnitZ()).normalized(), kOpticalTnearM};
-        continue;
+      if (ray.direction.z() < 0.0) {
+        const Ray mirrored{p, reflect(ray.direction, Eigen::Vector3d::UnitZ()).normalized(), kOpticalTnearM};
+        const bool reflects = split ? r_det >= 1.0 : rng.uniform() < r_det;
+        if (reflects) {
+          reflected = true;
+          ray = mirrored;
+          continue;
+        }
+        if (split && r_det > 0.0) {
+          ChainEnd progress = end;
+          ++progress.events;
+          branch(mirrored, throughput * r_det, progress);
+          throughput *= 1.0 - r_det;
+        }
       }
       end.kind = ChainEnd::Kind::detector;
       end.point = p;
       end.first_on_detector = events == 0;
       // Light reaching the detector's back (never with the generated barrel) is not detected.
       end.on_mask = ray.direction.z() < 0.0 && receiver.mask().transmits(p.x(), p.y());
-      return end;
+      return;
     }
-    const InterfaceEvent e = sample_interface(ray.direction, hit.normal, surface->index_above, surface->index_below,
-                                              surface->reflectance.value_or(-1.0), rng);
-    reflected = reflected || e.reflected;
-    ray = Ray{p, e.direction, kOpticalTnearM};
+    const double coating = surface->reflectance.value_or(-1.0);
+    if (!split) {
+      const InterfaceEvent e = sample_interface(ray.direction, hit.normal, surface->index_above, surface->index_below,
+                                                coating, rng);
+      reflected = reflected || e.reflected;
+      ray = Ray{p, e.direction, kOpticalTnearM};
+      continue;
+    }
+    const InterfaceFork f = fork_interface(ray.direction, hit.normal, surface->index_above, surface->index_below, coating);
+    if (f.total_internal || f.reflectance >= 1.0) {
+      reflected = true;
+      ray = Ray{p, f.reflected, kOpticalTnearM};
+      continue;
+    }
+    if (f.reflectance > 0.0) {
+      ChainEnd progress = end;
+      ++progress.events;
+      branch(Ray{p, f.reflected, kOpticalTnearM}, throughput * f.reflectance, progress);
+      throughput *= 1.0 - f.reflectance;
+    }
+    ray = Ray{p, f.transmitted, kOpticalTnearM};
   }
+}
+
+}  // namespace
+
+ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected) {
+  ChainEnd end;
+  double throughput = 1.0;
+  follow_chain(problem, ray, rng, reflected, end, false, throughput, [](const Ray&, double, const ChainEnd&) {});
+  return end;
 }
 
 namespace {
@@ -160,6 +250,22 @@ Mechanism mechanism_of(int order, bool reflected, bool optics_scatter) {
   return order == 0 ? Mechanism::direct : Mechanism::baffle;
 }
 
+// A branch of a path: everything trace_lens_path keeps of it, with the specular chain in progress.
+struct PathBranch {
+  Ray ray;
+  double throughput = 1.0;
+  int order = 0;
+  int last_part = -1;
+  int reflections = 0;  // partial reflections taken by splitting (order 0)
+  bool reflected = false, optics_scatter = false;
+  bool after_diffuse = false;   // the chain starts at a non-specular vertex
+  bool through_optics = false;  // an optical event happened before the first scatter
+  double prev_pdf = 0.0;
+  Eigen::Vector3d prev_vertex = Eigen::Vector3d::Zero();
+  ChainEnd chain;                   // the chain's progress (a default one: a new chain from ray)
+  Eigen::Vector3d first_direction;  // the chain's first direction (MIS)
+};
+
 }  // namespace
 
 void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
@@ -179,127 +285,147 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     tally.by_mechanism[static_cast<std::size_t>(mechanism)] += v;
   };
 
-  double throughput = 1.0;
-  int order = 0;
-  int last_part = -1;
-  bool reflected = false, optics_scatter = false;
-  bool after_diffuse = false;  // the chain starts at a non-specular vertex
-  bool through_optics = false;  // an optical event happened before the first scatter
-  double prev_pdf = 0.0;
-  Eigen::Vector3d prev_vertex = ray.origin_m;
+  // Branches split off and not yet traced, last in first out: the order, and so every draw from
+  // rng, is fixed by the path alone. Pure roulette never allocates.
+  std::vector<PathBranch> pending;
+  PathBranch b;
+  b.ray = ray;
+  b.prev_vertex = ray.origin_m;
   tally.energy.injected += 1.0;
-  while (true) {
-    const Eigen::Vector3d first_direction = ray.direction;
-    const ChainEnd end = follow_optics(c.problem, ray, rng, reflected);
-    if (end.kind == ChainEnd::Kind::escaped) {
-      tally.energy.escaped += throughput;
-      break;
-    }
-    if (end.kind == ChainEnd::Kind::truncated) {
-      tally.energy.truncated += throughput;
-      break;
-    }
-    if (end.kind == ChainEnd::Kind::detector) {
-      if (!end.on_mask) {
+  for (;;) {
+    while (true) {
+      if (b.chain.events == 0) b.first_direction = b.ray.direction;
+      // Order-0 light splits at partial reflections until it has taken max_ghost_order of them.
+      const bool split = b.order == 0 && b.reflections < c.options.max_ghost_order;
+      auto branch = [&](const Ray& reflected_ray, double throughput, const ChainEnd& progress) {
+        PathBranch r = b;
+        r.ray = reflected_ray;
+        r.throughput = throughput;
+        r.reflections = b.reflections + 1;
+        r.reflected = true;
+        r.chain = progress;
+        pending.push_back(std::move(r));
+      };
+      follow_chain(c.problem, b.ray, rng, b.reflected, b.chain, split, b.throughput, branch);
+      const ChainEnd end = b.chain;
+      b.chain = ChainEnd{};  // the next chain (after a scatter) starts afresh
+      const double throughput = b.throughput;
+      if (end.kind == ChainEnd::Kind::escaped) {
+        tally.energy.escaped += throughput;
+        break;
+      }
+      if (end.kind == ChainEnd::Kind::truncated) {
+        tally.energy.truncated += throughput;
+        break;
+      }
+      if (end.kind == ChainEnd::Kind::detector) {
+        if (!end.on_mask) {
+          tally.energy.absorbed += throughput;
+          break;
+        }
+        tally.energy.received += throughput;
+        double weight = 1.0;
+        if (b.after_diffuse && c.nee) {
+          // The same light as a next-event connection of the previous vertex (window or detector)?
+          double p_nee = 0.0;
+          if (end.first_part == entrance_part(scene))
+            p_nee = entrance_pdf(scene, b.prev_vertex, b.first_direction, end.first_distance_m);
+          if (end.first_on_detector && inside_lens(receiver, b.prev_vertex))
+            p_nee = detector_pdf(receiver, b.prev_vertex, b.first_direction);
+          if (p_nee > 0.0) weight = c.mis ? b.prev_pdf / (b.prev_pdf + p_nee) : 0.0;
+        }
+        if (weight > 0.0)
+          add(throughput * weight, b.order, b.last_part, mechanism_of(b.order, b.reflected, b.optics_scatter), end.point);
+        break;
+      }
+      const Hit& hit = end.hit;
+      b.through_optics = b.through_optics || end.events > 0;
+      if (b.order == c.options.max_order ||
+          (b.order == 0 && !b.through_optics && c.options.first_scatter_through_optics_only)) {
+        tally.energy.truncated += throughput;
+        break;
+      }
+      ++b.order;
+      b.last_part = hit.part;
+      b.optics_scatter = b.optics_scatter || is_lens_part(c.problem, hit.part);
+      const ScatterModel& model = c.problem.materials[static_cast<std::size_t>(hit.part)];
+      if (model.is_absorber()) {
         tally.energy.absorbed += throughput;
         break;
       }
-      tally.energy.received += throughput;
-      double weight = 1.0;
-      if (after_diffuse && c.nee) {
-        // The same light as a next-event connection of the previous vertex (window or detector)?
-        double p_nee = 0.0;
-        if (end.first_part == entrance_part(scene))
-          p_nee = entrance_pdf(scene, prev_vertex, first_direction, end.first_distance_m);
-        if (end.first_on_detector && inside_lens(receiver, prev_vertex))
-          p_nee = detector_pdf(receiver, prev_vertex, first_direction);
-        if (p_nee > 0.0) weight = c.mis ? prev_pdf / (prev_pdf + p_nee) : 0.0;
-      }
-      if (weight > 0.0) add(throughput * weight, order, last_part, mechanism_of(order, reflected, optics_scatter), end.point);
-      break;
-    }
-    const Hit& hit = end.hit;
-    through_optics = through_optics || end.events > 0;
-    if (order == c.options.max_order || (order == 0 && !through_optics && c.options.first_scatter_through_optics_only)) {
-      tally.energy.truncated += throughput;
-      break;
-    }
-    ++order;
-    last_part = hit.part;
-    optics_scatter = optics_scatter || is_lens_part(c.problem, hit.part);
-    const ScatterModel& model = c.problem.materials[static_cast<std::size_t>(hit.part)];
-    if (model.is_absorber()) {
-      tally.energy.absorbed += throughput;
-      break;
-    }
-    const Eigen::Vector3d p = ray.origin_m + hit.distance_m * ray.direction;
-    const Eigen::Vector3d n = hit.normal.dot(ray.direction) < 0 ? hit.normal : Eigen::Vector3d(-hit.normal);
-    const Frame frame = Frame::from_normal(n);
-    const Eigen::Vector3d wi = frame.to_local(-ray.direction);
+      const Eigen::Vector3d p = b.ray.origin_m + hit.distance_m * b.ray.direction;
+      const Eigen::Vector3d n = hit.normal.dot(b.ray.direction) < 0 ? hit.normal : Eigen::Vector3d(-hit.normal);
+      const Frame frame = Frame::from_normal(n);
+      const Eigen::Vector3d wi = frame.to_local(-b.ray.direction);
 
-    // Next-event estimation: a point of the lens's entrance surface, then that connection's own chain.
-    if (c.nee && !model.is_specular()) {
-      const EntranceLink link = sample_entrance(scene, p, rng);
-      if (link.valid) {
-        const Eigen::Vector3d wo = frame.to_local(link.direction);
-        const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
-        if (f > 0) {
-          Ray connection{scene.leave_surface(p, n, link.direction), link.direction};
-          bool connection_reflected = reflected;
-          const ChainEnd e = follow_optics(c.problem, connection, rng, connection_reflected);
-          // Unoccluded: the chain's first hit is the entrance at the sampled point.
-          const bool reached = e.first_part == entrance_part(scene) &&
-                               std::abs(e.first_distance_m - link.distance_m) <= 1e-6 * link.distance_m + scene.offset_m();
-          if (reached && e.kind == ChainEnd::Kind::detector && e.on_mask) {
-            const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
-            add(throughput * f * wo.z() * link.factor * mis_weight, order, hit.part,
-                mechanism_of(order, connection_reflected, optics_scatter), e.point);
+      // Next-event estimation: a point of the lens's entrance surface, then that connection's own
+      // chain (a roulette: a connection never splits).
+      if (c.nee && !model.is_specular()) {
+        const EntranceLink link = sample_entrance(scene, p, rng);
+        if (link.valid) {
+          const Eigen::Vector3d wo = frame.to_local(link.direction);
+          const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
+          if (f > 0) {
+            Ray connection{scene.leave_surface(p, n, link.direction), link.direction};
+            bool connection_reflected = b.reflected;
+            const ChainEnd e = follow_optics(c.problem, connection, rng, connection_reflected);
+            // Unoccluded: the chain's first hit is the entrance at the sampled point.
+            const bool reached = e.first_part == entrance_part(scene) &&
+                                 std::abs(e.first_distance_m - link.distance_m) <= 1e-6 * link.distance_m + scene.offset_m();
+            if (reached && e.kind == ChainEnd::Kind::detector && e.on_mask) {
+              const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
+              add(throughput * f * wo.z() * link.factor * mis_weight, b.order, hit.part,
+                  mechanism_of(b.order, connection_reflected, b.optics_scatter), e.point);
+            }
           }
         }
       }
-    }
 
-    // … and, inside the lens, a point of the mask on the detector (absorbed: 1 − R_det).
-    if (c.nee && !model.is_specular() && inside_lens(receiver, p)) {
-      const DetectorLink link = sample_detector(receiver, p, rng);
-      if (link.valid) {
-        const Eigen::Vector3d wo = frame.to_local(link.direction);
-        const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
-        if (f > 0) {
-          Ray shadow{scene.leave_surface(p, n, link.direction), link.direction};
-          shadow.tfar_m = link.distance_m * (1.0 - 1e-9) - scene.offset_m();
-          if (!scene.occluded(shadow)) {
-            const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
-            add(throughput * f * wo.z() * link.factor * (1.0 - receiver.lens().detector_reflectance) * mis_weight, order,
-                hit.part, mechanism_of(order, reflected, optics_scatter), link.target);
+      // … and, inside the lens, a point of the mask on the detector (absorbed: 1 − R_det).
+      if (c.nee && !model.is_specular() && inside_lens(receiver, p)) {
+        const DetectorLink link = sample_detector(receiver, p, rng);
+        if (link.valid) {
+          const Eigen::Vector3d wo = frame.to_local(link.direction);
+          const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
+          if (f > 0) {
+            Ray shadow{scene.leave_surface(p, n, link.direction), link.direction};
+            shadow.tfar_m = link.distance_m * (1.0 - 1e-9) - scene.offset_m();
+            if (!scene.occluded(shadow)) {
+              const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
+              add(throughput * f * wo.z() * link.factor * (1.0 - receiver.lens().detector_reflectance) * mis_weight,
+                  b.order, hit.part, mechanism_of(b.order, b.reflected, b.optics_scatter), link.target);
+            }
           }
         }
       }
-    }
 
-    const ScatterSample s = model.sample(wi, rng);
-    if (!s.valid) {
-      tally.energy.absorbed += throughput;
-      break;
-    }
-    tally.energy.absorbed += throughput * (1.0 - s.weight);
-    throughput *= s.weight;
-    after_diffuse = !s.specular;
-    prev_pdf = s.pdf_sr;
-    prev_vertex = p;
-    if (c.options.russian_roulette && throughput < c.options.roulette_threshold) {
-      const double q = throughput / c.options.roulette_threshold;
-      if (rng.uniform() >= q) {
-        tally.energy.roulette -= throughput;
+      const ScatterSample s = model.sample(wi, rng);
+      if (!s.valid) {
+        tally.energy.absorbed += throughput;
         break;
       }
-      tally.energy.roulette += c.options.roulette_threshold - throughput;
-      throughput = c.options.roulette_threshold;
+      tally.energy.absorbed += throughput * (1.0 - s.weight);
+      b.throughput *= s.weight;
+      b.after_diffuse = !s.specular;
+      b.prev_pdf = s.pdf_sr;
+      b.prev_vertex = p;
+      if (c.options.russian_roulette && b.throughput < c.options.roulette_threshold) {
+        const double q = b.throughput / c.options.roulette_threshold;
+        if (rng.uniform() >= q) {
+          tally.energy.roulette -= b.throughput;
+          break;
+        }
+        tally.energy.roulette += c.options.roulette_threshold - b.throughput;
+        b.throughput = c.options.roulette_threshold;
+      }
+      const Eigen::Vector3d wo_world = frame.to_world(s.wo).normalized();
+      b.ray.origin_m = scene.leave_surface(p, n, wo_world);
+      b.ray.direction = wo_world;
+      b.ray.tnear_m = 0.0;
     }
-    const Eigen::Vector3d wo_world = frame.to_world(s.wo).normalized();
-    ray.origin_m = scene.leave_surface(p, n, wo_world);
-    ray.direction = wo_world;
-    ray.tnear_m = 0.0;
+    if (pending.empty()) break;
+    b = std::move(pending.back());
+    pending.pop_back();
   }
   tally.add_path(score);
 }

@@ -48,6 +48,10 @@ struct PstOptions {
   // Traced lens, forward only (the adjoint's own forward pass): a path whose first scatter vertex is
   // reached without any optical event (lit directly) ends there, its power counted as truncated.
   bool first_scatter_through_optics_only = false;  // below this throughput a path survives with p = throughput/threshold
+  // Traced lens, forward (and the adjoint's forward pass): direct light (no scatter yet) is split
+  // deterministically at each partial reflection (Fresnel, coating, detector) until it has taken this
+  // many, then sampled by roulette (raytrace/lens_path.cpp). 0: roulette throughout.
+  int max_ghost_order = 2;
   // Called from worker threads with the fraction of work done (0..1); may be empty.
   std::function<void(double)> progress;
 };

@@ -6,6 +6,19 @@
 //    total transmission summed over all incoherent bounces is (1−R)/(1+R) = 2n/(n²+1); the direct
 //    (no reflection) part T² = (1−R)²; the ghosts (2, 4, … reflections) T²R²/(1−R²), whose leading
 //    term is the two-reflection ghost T²R². Within 3σ; the energy ledger balances to 1e-9.
+//  - Ghost splitting (PstOptions::max_ghost_order = K, raytrace/lens_path.cpp) on the same plate with
+//    a beam narrower than the plate and the mask (score scale s = beam area/mask area), traced as
+//    estimate_forward traces its paths: the direct part is s·T² on every path. A branch that has
+//    taken fewer than K reflections splits at every surface, so the
+//    ghosts with 2j ≤ K − 1 reflections are exact: G_K = T²·Σ_{j=1}^{⌊(K−1)/2⌋} R^{2j}. The branch
+//    that takes the K-th reflection carries T·R^K and goes on by roulette: each of its arrivals
+//    scores s·T·R^K, so every path's ghost score is s·G_K + m·s·T·R^K with m whole (to 1e-6), and
+//    E[m]·T·R^K is the remainder T²·Σ_{j>⌊(K−1)/2⌋} R^{2j} (within 3σ of the m's). For K = 12 the
+//    remainder is below 1e-13 of the ghost: ghost = s·T²R²/(1−R²) and PST = s·(1−R)/(1+R), both
+//    to 1e-9 with 2048 paths. K = 0 is the roulette.
+//  - An uncoated singlet at 1° off axis (no mechanics: all ghost light is direct light): the ghost
+//    share's relative 1σ error (from per-path ghost scores) is ≥ 5× smaller with K = 2 than with
+//    K = 0 at the same path count, the two means agreeing within 3σ, and the PSTs too.
 //  - Rays traced through the Embree scene of a singlet and of a cemented doublet land where the
 //    reference real-ray trace (optics/real_ray.h) puts them, to 1 nm (so the spot RMS agrees far
 //    better than the 1 % the exact surfaces must meet), on axis and off axis.
@@ -13,10 +26,13 @@
 //    distortion.
 //  - Forward (NEE + MIS) and adjoint agree within 3σ on the focal PST of a Lambertian tube in front
 //    of an uncoated singlet with its barrel (ghosts and lens-part scatter present, no direct light);
-//    by_mechanism sums to the PST; the result is bit-identical for 1 and 2 threads.
+//    by_mechanism sums to the PST; the result is bit-identical for 1 and 2 threads (forward and
+//    adjoint, with ghost splitting K = 0, 2, 4 and direct light on the lens).
 #include "raytrace/traced_lens.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 #include <oneapi/tbb/task_arena.h>
@@ -28,6 +44,7 @@
 #include "optics/paraxial.h"
 #include "optics/real_ray.h"
 #include "raytrace/adjoint_estimator.h"
+#include "raytrace/collimated_source.h"
 #include "raytrace/dielectric_interface.h"
 #include "raytrace/focal_map.h"
 #include "raytrace/forward_estimator.h"
@@ -147,6 +164,119 @@ TEST(TracedLens, PlaneParallelPlateTransmissionAndGhosts) {
   EXPECT_EQ(m[static_cast<int>(Mechanism::baffle)], 0.0);
   EXPECT_NEAR(m[0] + m[1] + m[2] + m[3], p.pst.mean, 1e-12 * p.pst.mean);
   EXPECT_LT(std::abs(p.energy.imbalance()), 1e-9 * p.energy.injected);
+}
+
+TEST(TracedLens, PlateGhostsBySplittingHaveTheirClosedForm) {
+  const double n = optics::GlassCatalog::standard().index("N-BK7", kWavelength);
+  const double R = std::pow((n - 1) / (n + 1), 2), T = 1 - R;
+  std::vector<OpticalSurface> s(3);
+  for (auto& x : s) x.radius_m = 0.02;
+  s[0].name = "plate_front", s[0].vertex_z_m = -0.001, s[0].index_above = 1.0, s[0].index_below = n;
+  s[1].name = "plate_back", s[1].vertex_z_m = -0.006, s[1].index_above = n, s[1].index_below = 1.0;
+  s[2].name = "detector", s[2].kind = OpticalSurface::Kind::detector, s[2].vertex_z_m = -0.05, s[2].reflectance = 0.0;
+  const Scene scene(geometry::Mesh{}, s);
+  const Receiver receiver =
+      Receiver::traced_lens(0.012, 0.1, geometry::FocalMask::disk(0.0125), Receiver::LensGeometry{-0.001, -0.05, 0.0});
+  const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
+  // A beam of 12 mm radius (compute_pst's disk would cover the plate's bounding box, partly outside
+  // it and the mask): every path lands inside the mask and scores the same but for the
+  // roulette-sampled remainder.
+  const CollimatedSource beam(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.0, 0.0, 0.01), 0.012);
+  const double scale = beam.disk_area_m2() / receiver.averaging_area_m2();
+  const double full_ghost = T * T * R * R / (1 - R * R);
+  PstOptions options;
+  const std::uint64_t paths = 2048;
+  for (int k : {1, 2, 3, 4, 5, 12}) {
+    options.max_ghost_order = k;
+    double exact = 0.0;  // G_K
+    for (int j = 1; 2 * j <= k - 1; ++j) exact += T * T * std::pow(R, 2 * j);
+    const double quantum = scale * T * std::pow(R, k);
+    // Path by path: direct s·T², ghost s·G_K + m·quantum with m whole.
+    Tally total(options.max_order, scene.part_count());
+    double m_sum = 0.0, m_sum_sq = 0.0, worst_direct = 0.0, worst_whole = 0.0;
+    for (std::uint64_t i = 0; i < paths; ++i) {
+      Tally tally(options.max_order, scene.part_count());
+      trace_forward_paths(problem, beam, 0, i, i + 1, options, tally, nullptr);
+      const auto& m = tally.by_mechanism;
+      worst_direct = std::max(worst_direct, std::abs(m[static_cast<int>(Mechanism::direct)] / (scale * T * T) - 1));
+      const double arrivals = (m[static_cast<int>(Mechanism::ghost)] - scale * exact) / quantum;
+      worst_whole = std::max(worst_whole, std::abs(arrivals - std::round(arrivals)));
+      EXPECT_GT(arrivals, -1e-6) << "K " << k;
+      m_sum += std::round(arrivals);
+      m_sum_sq += std::round(arrivals) * std::round(arrivals);
+      total.merge(tally);
+    }
+    EXPECT_LT(worst_direct, 1e-12) << "K " << k;
+    const PstPoint p = finalize(total, 0.0, 0.0, scene.part_names());
+    const double ghost = p.by_mechanism[static_cast<int>(Mechanism::ghost)];
+    if (k < 12) {
+      EXPECT_LT(worst_whole, 1e-6) << "K " << k;
+      const Estimate m = estimate_from_sums(m_sum, m_sum_sq, paths);
+      EXPECT_NEAR(m.mean, (full_ghost - exact) / (T * std::pow(R, k)), 3 * m.std_error) << "K " << k;
+      EXPECT_GT(m.mean, 0.0) << "K " << k;
+    } else {
+      EXPECT_NEAR(ghost, scale * full_ghost, 1e-9 * ghost);
+      EXPECT_NEAR(p.pst.mean, scale * (1 - R) / (1 + R), 1e-9 * p.pst.mean);
+    }
+    EXPECT_EQ(p.by_mechanism[static_cast<int>(Mechanism::baffle)], 0.0);
+    EXPECT_LT(std::abs(p.energy.imbalance()), 1e-9 * p.energy.injected) << "K " << k;
+  }
+  // E.g. K = 2 (the default): T² exact, the two-reflection ghost's last transmission a roulette
+  // (quantum T·R²); K = 4: T²R² exact; K = 5: T²R² + T²R⁴ exact, the ≥ 6-reflection ghosts sampled.
+}
+
+// Per-path scores of one mechanism: mean and 1σ error of the mean over `paths` paths traced as
+// estimate_forward does (stream 0: the first direction).
+Estimate mechanism_share(const PstProblem& problem, const SourceDirection& dir, const PstOptions& options,
+                         Mechanism mechanism, std::uint64_t paths) {
+  const CollimatedSource source(dir, problem.scene->vertices_m(), problem.receiver.aperture_radius_m());
+  EnergyLedger energy;
+  double sum = 0.0, sum_sq = 0.0;
+  for (std::uint64_t i = 0; i < paths; ++i) {
+    Tally tally(options.max_order, problem.scene->part_count());
+    trace_forward_paths(problem, source, 0, i, i + 1, options, tally, nullptr);
+    const double x = tally.by_mechanism[static_cast<int>(mechanism)];
+    sum += x;
+    sum_sq += x * x;
+    energy.merge(tally.energy);
+  }
+  EXPECT_LT(std::abs(energy.imbalance()), 1e-9 * energy.injected);
+  return estimate_from_sums(sum, sum_sq, paths);
+}
+
+TEST(TracedLens, GhostSplittingCutsTheGhostErrorThroughASinglet) {
+  TracedLensOptions o;  // file image plane, 3 % detector reflectance, uncoated
+  o.mechanics = false;
+  const TracedLens traced = place_lens(singlet(), o, 0.012);
+  const Scene scene(geometry::Mesh{}, traced.surfaces);
+  const double f = traced.efl_m;
+  const Receiver receiver = Receiver::traced_lens(
+      0.012, f, geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(3.0)), f * std::tan(deg_to_rad(3.0))), traced.geometry);
+  const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
+  const SourceDirection dir{deg_to_rad(1.0), 0.0};
+  PstOptions options;
+  const std::uint64_t paths = 400'000;
+  options.max_ghost_order = 0;
+  const Estimate roulette = mechanism_share(problem, dir, options, Mechanism::ghost, paths);
+  options.max_ghost_order = 2;
+  const Estimate split = mechanism_share(problem, dir, options, Mechanism::ghost, paths);
+  if (std::getenv("STRAY_DEBUG_LENS"))
+    std::printf("ghost share at 1 deg, %llu paths: roulette %.5g +- %.3g (%.3g), split %.5g +- %.3g (%.3g)\n",
+                static_cast<unsigned long long>(paths), roulette.mean, roulette.std_error, roulette.rel_error(),
+                split.mean, split.std_error, split.rel_error());
+  ASSERT_GT(roulette.mean, 0.0);
+  ASSERT_GT(split.mean, 0.0);
+  EXPECT_GE(roulette.rel_error(), 5 * split.rel_error());
+  EXPECT_NEAR(roulette.mean, split.mean, 3 * std::hypot(roulette.std_error, split.std_error));
+  // The PST as compute_pst gives it.
+  options.paths_per_angle = paths;
+  options.max_ghost_order = 0;
+  const PstPoint a = compute_pst(problem, std::vector<SourceDirection>{dir}, PstMethod::forward, options).points[0];
+  options.max_ghost_order = 2;
+  const PstPoint b = compute_pst(problem, std::vector<SourceDirection>{dir}, PstMethod::forward, options).points[0];
+  EXPECT_NEAR(a.pst.mean, b.pst.mean, 3 * std::hypot(a.pst.std_error, b.pst.std_error));
+  EXPECT_NEAR(b.by_mechanism[static_cast<int>(Mechanism::ghost)], split.mean, 1e-12 * split.mean);
+  EXPECT_LT(std::abs(b.energy.imbalance()), 1e-9 * b.energy.injected);
 }
 
 // Our scene's landing point of a collimated ray (lens frame: direction (0, sin θ, cos θ) through
@@ -293,18 +423,29 @@ TEST(TracedLens, BitIdenticalForAnyThreadCount) {
   const PstProblem problem = problem_of(scene, receiver, "lambertian:0.1", first_lens_part);
   PstOptions options;
   options.paths_per_angle = 5000;
+  // 0.5°: direct light through the lens, split (K > 0) and reflected back into the tube.
   const std::vector<SourceDirection> dirs{{deg_to_rad(0.5), 0.0}, {deg_to_rad(20.0), 0.0}};
-  for (PstMethod method : {PstMethod::forward, PstMethod::adjoint}) {
-    auto run_with = [&](int threads) {
-      tbb::task_arena arena(threads);
-      PstCurve c;
-      arena.execute([&] { c = compute_pst(problem, dirs, method, options); });
-      return c;
-    };
-    const PstCurve one = run_with(1), two = run_with(2);
-    for (std::size_t i = 0; i < dirs.size(); ++i) {
-      EXPECT_EQ(one.points[i].pst.mean, two.points[i].pst.mean);
-      EXPECT_EQ(one.points[i].by_mechanism, two.points[i].by_mechanism);
+  for (int ghost_order : {0, 2, 4}) {
+    options.max_ghost_order = ghost_order;
+    for (PstMethod method : {PstMethod::forward, PstMethod::adjoint}) {
+      auto run_with = [&](int threads) {
+        tbb::task_arena arena(threads);
+        PstCurve c;
+        arena.execute([&] { c = compute_pst(problem, dirs, method, options); });
+        return c;
+      };
+      const PstCurve one = run_with(1), two = run_with(2);
+      for (std::size_t i = 0; i < dirs.size(); ++i) {
+        EXPECT_EQ(one.points[i].pst.mean, two.points[i].pst.mean) << "K " << ghost_order;
+        EXPECT_EQ(one.points[i].pst.std_error, two.points[i].pst.std_error) << "K " << ghost_order;
+        EXPECT_EQ(one.points[i].by_mechanism, two.points[i].by_mechanism) << "K " << ghost_order;
+        EXPECT_EQ(one.points[i].by_order, two.points[i].by_order) << "K " << ghost_order;
+        EXPECT_EQ(one.points[i].energy.escaped, two.points[i].energy.escaped) << "K " << ghost_order;
+        EXPECT_LT(std::abs(one.points[i].energy.imbalance()), 1e-9 * one.points[i].energy.injected);
+      }
+      if (method == PstMethod::forward) {
+        EXPECT_GT(one.points[0].by_mechanism[static_cast<int>(Mechanism::ghost)], 0.0);
+      }
     }
   }
 }
