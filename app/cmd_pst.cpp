@@ -50,6 +50,7 @@ struct PstOptionsCli {
   double slit_width_deg = 0.0;  // 0: from B = 0.54 deg²
   std::uint64_t rays = 100'000;
   int max_order = 6;
+  int max_ghost_order = 2;
   bool json = false;
   std::optional<double> field_edge_deg, exclusion_deg;  // --plot markers (field edge default: from the field)
   LensFlags lens;  // --lens and its placement
@@ -68,6 +69,7 @@ struct PstJob {
   std::vector<double> angles_deg, azimuths_deg;
   std::uint64_t rays = 0;
   int max_order = 0;
+  int max_ghost_order = 2;
   double aperture_radius_mm = 0.0, focal_length_mm = 0.0;
   std::optional<study::LensSetup> lens;  // --lens / optics.model = "lens": the traced lens
 };
@@ -108,6 +110,7 @@ PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const cha
   job.azimuths_deg = {o.azimuth_deg};
   job.rays = o.rays;
   job.max_order = o.max_order;
+  job.max_ghost_order = o.max_ghost_order;
   job.aperture_radius_mm = o.aperture_radius_mm;
   job.focal_length_mm = o.focal_length_mm;
   if (o.materials.empty())
@@ -163,6 +166,7 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   job.azimuths_deg = given("--azimuth-deg") ? std::vector<double>{o.azimuth_deg} : setup.azimuths_deg;
   job.rays = given("--rays") ? o.rays : setup.pst_options.paths_per_angle;
   job.max_order = given("--max-order") ? o.max_order : setup.pst_options.max_order;
+  job.max_ghost_order = given("--max-ghost-order") ? o.max_ghost_order : setup.pst_options.max_ghost_order;
   job.aperture_radius_mm = given("--aperture-radius-mm") ? o.aperture_radius_mm : scenario.number("optics.aperture_radius_mm");
   job.focal_length_mm = given("--focal-length-mm") ? o.focal_length_mm : setup.focal_length_m * kMToMm;
   check_optics(job.aperture_radius_mm, job.focal_length_mm);
@@ -219,6 +223,7 @@ nlohmann::json json_of(const raytrace::PstCurve& curve, const PstJob& job, const
                       {"seed", seed},
                       {"seconds", seconds},
                       {"max_order", job.max_order},
+                      {"max_ghost_order", job.max_ghost_order},
                       {"aperture_radius_mm", job.aperture_radius_mm},
                       {"parts", parts},
                       {"points", points}};
@@ -299,6 +304,7 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
   raytrace::PstOptions options;
   options.paths_per_angle = job.rays;
   options.max_order = job.max_order;
+  options.max_ghost_order = job.max_ghost_order;
   options.seed = global.seed;
 
   log_info("pst: {} angle(s) × {} paths, receiver {}, method {}, {} part(s), {} triangles{}", directions.size(), job.rays,
@@ -376,6 +382,12 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
                   "adjoint (paths from the receiver, all angles at once; direct part from a forward order-0 pass); "
                   "--scenario: default pst.method")
       ->check(CLI::IsMember({"forward", "forward-analog", "adjoint"}))
+      ->capture_default_str();
+  cmd->add_option("--max-ghost-order", o->max_ghost_order,
+                  "Traced lens: direct light splits deterministically at Fresnel and detector reflections until it has "
+                  "taken K of them (ghosts sampled in every path), a roulette beyond; 0: roulette only (--scenario: "
+                  "default pst.max_ghost_order)")
+      ->check(CLI::Range(0, 20))
       ->capture_default_str();
   cmd->add_option("--max-order", o->max_order, "Maximum number of scatter events per path (cut power is reported; --scenario: default pst.max_order)")
       ->check(CLI::Range(0, 1000))

@@ -309,7 +309,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
       follow_chain(c.problem, b.ray, rng, b.reflected, b.chain, split, b.throughput, branch);
       const ChainEnd end = b.chain;
       b.chain = ChainEnd{};  // the next chain (after a scatter) starts afresh
-      const double throughput = b.throughput;
+      double throughput = b.throughput;
       if (end.kind == ChainEnd::Kind::escaped) {
         tally.energy.escaped += throughput;
         break;
@@ -344,6 +344,18 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           (b.order == 0 && !b.through_optics && c.options.first_scatter_through_optics_only)) {
         tally.energy.truncated += throughput;
         break;
+      }
+      // Order-0 light that splitting has weighted (throughput < 1: T^k, or R·… on a reflected branch)
+      // meets its first scatter: a roulette with survival q = throughput brings it back to weight 1,
+      // so the branches of one source path carry on as one path on average (Σ throughputs = 1)
+      // instead of each scattering through the baffle as a full path.
+      if (b.order == 0 && c.options.max_ghost_order > 0 && b.throughput < 1.0) {
+        if (rng.uniform() >= b.throughput) {
+          tally.energy.roulette -= b.throughput;
+          break;
+        }
+        tally.energy.roulette += 1.0 - b.throughput;
+        throughput = b.throughput = 1.0;
       }
       ++b.order;
       b.last_part = hit.part;

@@ -33,7 +33,7 @@ struct Local {
 bool accept(const OpticalSurface& surf, const Local& l, double s) {
   const double x = l.ox + s * l.dx, y = l.oy + s * l.dy, u = l.ou + s * l.du;
   const double r2 = x * x + y * y;
-  if (r2 > surf.radius_m * surf.radius_m) return false;
+  if (r2 > surf.radius_m * surf.radius_m * (1.0 + 1e-12)) return false;  // rounding at the rim
   const double c = surf.shape.curvature_per_m, k = surf.shape.conic;
   if (c == 0.0 && surf.shape.aspheric.empty()) return true;
   if (1.0 - (1.0 + k) * c * c * r2 < -1e-12) return false;

@@ -133,6 +133,7 @@ void setup_pst(RunSetup& r, std::uint64_t seed) {
   r.method = s.string("pst.method") == "adjoint" ? raytrace::PstMethod::adjoint : raytrace::PstMethod::forward;
   r.pst_options.paths_per_angle = static_cast<std::uint64_t>(s.integer("pst.rays"));
   r.pst_options.max_order = static_cast<int>(s.integer("pst.max_order"));
+  r.pst_options.max_ghost_order = static_cast<int>(s.integer("pst.max_ghost_order"));
   r.pst_options.seed = seed;
   if (r.quick) {
     r.pst_options.paths_per_angle = std::min<std::uint64_t>(r.pst_options.paths_per_angle, 3000);

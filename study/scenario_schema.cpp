@@ -46,6 +46,7 @@ const std::vector<KeySpec>& scenario_schema() {
       key("pst.method", K::string, "\"adjoint\"", "", "PST estimator (adjoint: one set of backward paths gives every angle)", -1e308, 1e308, {"forward", "adjoint"}),
       key("pst.rays", K::integer, "500000", "", "Paths per receiver (adjoint) or per angle (forward)", 1, 1e12),
       key("pst.max_order", K::integer, "6", "", "Maximum scatter order traced (the truncated power is reported)", 1, 100),
+      key("pst.max_ghost_order", K::integer, "2", "", "Traced lens: reflections up to which direct light splits at Fresnel and detector reflections (ghosts in every path; 0: roulette only)", 0, 20),
       key("pst.exclusion_angle_deg", K::number, "", "deg", "Exclusion angle where the report quotes the PST; default: the generator's exclusion_angle_deg (required with a mesh file)", 0, 180),
       // [earth]
       key("earth.reflectance", K::string, "\"uniform\"", "", "Reflectance map source", -1e308, 1e308, {"uniform", "synthetic", "file"}),

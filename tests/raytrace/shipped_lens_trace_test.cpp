@@ -97,10 +97,6 @@ TEST_P(ShippedLens, ParaxialFiguresAndSpotAgreeWithTheOpticsFolder) {
       if (ref.fate != optics::RayFate::arrived) continue;
       const ChainEnd e = through_scene(t, o, Eigen::Vector3d(0, 0, 1), last);
       ASSERT_EQ(e.kind, ChainEnd::Kind::detector) << file;
-      if (std::getenv("DBG") && (e.point.head<2>() - ref.position_m.head<2>()).norm() > 1e-7) {
-        std::printf("x %g y %g: scene %g %g %g ref %g %g %g events? first_part %d\n", x, y, e.point.x(), e.point.y(), e.point.z(),
-                    ref.position_m.x(), ref.position_m.y(), ref.position_m.z(), e.first_part);
-      }
       sx += e.point.x(), sy += e.point.y(), sxx += e.point.head<2>().squaredNorm();
       rx += ref.position_m.x(), ry += ref.position_m.y(), rxx += ref.position_m.head<2>().squaredNorm();
       ++n;
