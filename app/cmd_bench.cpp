@@ -107,7 +107,8 @@ nlohmann::json lens_bench(const geometry::BaffleDesign& design, const raytrace::
   const raytrace::PstProblem ideal =
       study::pst_problem(baffle_scene, rules, raytrace::Receiver::focal_plane(r, 0.1, rectangle(0.1)));
   const std::string file = std::string(STRAY_LENS_DIR) + "/double_gauss_US583336-2.zmx";
-  const study::LensSetup lens = study::load_lens(file, raytrace::TracedLensOptions{}, r);
+  study::LensSetup lens = study::load_lens(file, raytrace::TracedLensOptions{}, r);
+  study::fit_lens_to_mask(lens, rectangle(lens.lens.efl_m), r);
   const study::FocalScene focal = study::focal_scene_with_lens(design.mesh, lens, rules);
   const raytrace::PstProblem traced = study::pst_problem(
       *focal.scene, focal.rules, study::lens_receiver(lens, r, rectangle(lens.lens.efl_m)), focal.first_lens_part);

@@ -83,13 +83,16 @@ raytrace::PstMethod parse_method(const std::string& name) {
 // The receiver of `kind` (exit|focal) with the focal-plane `mask` (already built at f).
 raytrace::Receiver make_receiver(const std::string& kind, const std::string& mask_name, bool mask_given,
                                  const geometry::FocalMask& mask, double aperture_radius_mm, double focal_length_mm,
-                                 const std::optional<study::LensSetup>& lens) {
+                                 std::optional<study::LensSetup>& lens) {
   const double r_m = aperture_radius_mm * kMmToM;
   if (kind == "exit") {
     if (mask_given && mask_name != "none") throw_input_error("--mask {}: a mask needs --receiver focal", mask_name);
     return raytrace::Receiver::exit_aperture(r_m);
   }
-  if (lens) return study::lens_receiver(*lens, r_m, mask);
+  if (lens) {
+    study::fit_lens_to_mask(*lens, mask, r_m);
+    return study::lens_receiver(*lens, r_m, mask);
+  }
   return raytrace::Receiver::focal_plane(r_m, focal_length_mm * kMmToM, mask);
 }
 
@@ -183,7 +186,7 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
     job.focal_length_mm = job.lens->lens.efl_m * kMToMm;
   } else if (given("--lens")) {
     throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens.lens);
-  } else if (!setup.lens) {
+  } else if (!setup.lens || o.receiver != "focal") {
     refuse_lens_flags_without_lens(given);
   }
   if (given("--material")) {

@@ -145,7 +145,10 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   const geometry::Mesh mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
   std::optional<study::FocalScene> lens_scene;
   std::optional<raytrace::Scene> baffle_scene;
-  if (lens) lens_scene = study::focal_scene_with_lens(mesh, *lens, rules);
+  if (lens) {
+    study::fit_lens_to_mask(*lens, mask, o.aperture_radius_mm * kMmToM);
+    lens_scene = study::focal_scene_with_lens(mesh, *lens, rules);
+  }
   else baffle_scene.emplace(mesh);
   const double r_m = o.aperture_radius_mm * kMmToM;
   const raytrace::PstProblem problem =

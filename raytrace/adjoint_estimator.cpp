@@ -38,7 +38,8 @@ Start start_on_receiver(const PstProblem& problem, Rng& rng) {
     const Eigen::Vector2d m = receiver.mask().sample_uniform(rng.uniform(), rng.uniform());
     s.ray = Ray{Eigen::Vector3d(m.x(), m.y(), detector.vertex_z_m),
                 LambertianScatter::cosine_hemisphere(rng.uniform(), rng.uniform()), kOpticalTnearM};
-    s.weight = kPi * (1.0 - detector.reflectance.value_or(0.0));
+    // No detector beyond its disk (study::fit_lens_to_mask makes the mask fit inside it).
+    s.weight = m.norm() <= detector.radius_m ? kPi * (1.0 - detector.reflectance.value_or(0.0)) : 0.0;
     return s;
   }
   const double radius = receiver.aperture_radius_m();
@@ -177,14 +178,17 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
     // Combine with the forward direct part (independent estimates: variances add).
     const PstPoint& d = direct.points[j];
     point.direct = d.direct;
+    const Estimate adjoint_scattered = point.scattered;
     point.scattered.mean += d.scattered.mean;  // zero but through a traced lens
     point.scattered.std_error = std::hypot(point.scattered.std_error, d.scattered.std_error);
     point.by_order[0] = d.direct.mean;
     for (std::size_t k = 1; k < point.by_order.size() && k < d.by_order.size(); ++k) point.by_order[k] += d.by_order[k];
     for (std::size_t k = 0; k < point.by_part.size(); ++k) point.by_part[k].second += d.by_part[k].second;
     for (std::size_t k = 0; k < point.by_mechanism.size(); ++k) point.by_mechanism[k] += d.by_mechanism[k];
-    point.pst.mean = d.direct.mean + point.scattered.mean;
-    point.pst.std_error = std::hypot(d.direct.std_error, point.scattered.std_error);
+    // The forward pass's direct and scattered parts come from the same paths (correlated): its
+    // total's error, then the independent adjoint part.
+    point.pst.mean = d.pst.mean + adjoint_scattered.mean;
+    point.pst.std_error = std::hypot(d.pst.std_error, adjoint_scattered.std_error);
     point.energy = d.energy;
     point.truncated_fraction = 0.0;
     curve.points.push_back(std::move(point));

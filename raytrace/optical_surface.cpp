@@ -55,7 +55,7 @@ std::optional<double> newton_asphere(const OpticalSurface& surf, const Local& l,
     if (!(std::abs(dg) > 1e-300)) return std::nullopt;
     const double step = g / dg;
     s -= step;
-    if (std::abs(step) < 1e-15) return s;
+    if (std::abs(step) <= 1e-13 * std::max(1.0, std::abs(s))) return s;
   }
   return std::nullopt;
 }

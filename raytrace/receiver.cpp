@@ -56,6 +56,7 @@ Receiver::Crossing Receiver::cross(const Eigen::Vector3d& o, const Eigen::Vector
 }
 
 Receiver::Connection Receiver::sample_connection(const Eigen::Vector3d& p, Rng& rng) const {
+  STRAY_CHECK(kind_ != Kind::lens);  // the traced lens has its own techniques (raytrace/lens_path.cpp)
   Connection c;
   if (!(p.z() > 0)) return c;
   if (kind_ != Kind::focal) {
@@ -88,6 +89,7 @@ Receiver::Connection Receiver::sample_connection(const Eigen::Vector3d& p, Rng& 
 }
 
 double Receiver::connection_pdf(const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
+  STRAY_CHECK(kind_ != Kind::lens);
   if (!(p.z() > 0) || !(d.z() < 0)) return 0.0;
   const double t = p.z() / (-d.z());
   const double x = p.x() + t * d.x(), y = p.y() + t * d.y();

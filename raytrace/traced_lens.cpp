@@ -96,7 +96,7 @@ TracedLens place_lens(const optics::Prescription& given_lens, const TracedLensOp
   double widest = exit_radius_m;
   for (const auto& e : elements) widest = std::max(widest, e.edge_radius_m);
   for (const auto& s : lens.surfaces) widest = std::max(widest, *s.semi_diameter_m);
-  t.barrel_radius_m = widest + options.clearance_m;
+  t.barrel_radius_m = std::max(widest + options.clearance_m, options.min_detector_radius_m);
 
   double lowest_z = 0.0;
   for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
@@ -146,7 +146,9 @@ TracedLens place_lens(const optics::Prescription& given_lens, const TracedLensOp
     optics::LensPlacement place;
     place.first_vertex_z_m = t.first_vertex_z_m;
     place.barrel_radius_m = t.barrel_radius_m;
-    place.top_z_m = 0.0;
+    // The flange just below the exit plane, not in it: a baffle's own faces at z = 0 (a tube's
+    // bottom rim) would otherwise coincide with it.
+    place.top_z_m = -std::min(0.5 * options.gap_m, 1e-4);
     place.bottom_z_m = t.detector_z_m;
     place.top_hole_radius_m = exit_radius_m;
     t.mechanics = optics::lens_mechanics_mesh(lens, place);

@@ -33,6 +33,7 @@ struct TracedLensOptions {
   double image_distance_m = 0.0;         // ImagePlane::distance: from the last vertex
   double detector_reflectance = 0.03;    // a few percent: an AR-coated silicon detector
   double clearance_m = 1e-3;             // barrel inner radius beyond the largest element / exit disk
+  double min_detector_radius_m = 0.0;    // the barrel and detector reach at least this far (the mask's corner)
   bool mechanics = true;                 // generate the mechanical parts (false: the user's mesh has them)
 };
 

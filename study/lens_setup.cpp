@@ -1,6 +1,8 @@
 #include "study/lens_setup.h"
 
 #include "core/units.h"
+#include <cmath>
+
 #include "optics/lens_file.h"
 #include "raytrace/scene.h"
 
@@ -13,6 +15,15 @@ LensSetup load_lens(const std::string& file, const raytrace::TracedLensOptions& 
   if (s.prescription.source.empty()) s.prescription.source = file;
   s.lens = raytrace::place_lens(s.prescription, options, exit_radius_m);
   return s;
+}
+
+void fit_lens_to_mask(LensSetup& lens, const geometry::FocalMask& mask, double exit_radius_m) {
+  const auto b = mask.bounds_m();
+  const double corner = std::hypot(std::max(std::abs(b[0]), std::abs(b[2])), std::max(std::abs(b[1]), std::abs(b[3])));
+  if (corner < lens.lens.barrel_radius_m) return;
+  raytrace::TracedLensOptions options = lens.lens.options;
+  options.min_detector_radius_m = corner + options.clearance_m;
+  lens.lens = raytrace::place_lens(lens.prescription, options, exit_radius_m);
 }
 
 std::vector<raytrace::MaterialRule> rules_with_lens_defaults(std::vector<raytrace::MaterialRule> rules) {

@@ -35,6 +35,12 @@ struct LensSetup {
 // InputError naming the file for an unreadable or untraceable lens.
 LensSetup load_lens(const std::string& file, const raytrace::TracedLensOptions& options, double exit_radius_m);
 
+// The detector mask (built at the lens's EFL) must lie on the detector: when its farthest corner
+// reaches beyond the barrel (radius = widest element or exit disk + clearance), the lens is placed
+// again with a barrel and detector that reach the corner + the clearance. Call before building the
+// focal scene or the receiver.
+void fit_lens_to_mask(LensSetup& lens, const geometry::FocalMask& mask, double exit_radius_m);
+
 // The rules of a focal scene with the lens: `rules`, then the lens-part defaults.
 std::vector<raytrace::MaterialRule> rules_with_lens_defaults(std::vector<raytrace::MaterialRule> rules);
 

@@ -18,13 +18,14 @@ LensSummary summarize_lens(const LensSetup& setup, const geometry::FocalMask& ma
   s.file = setup.file;
   s.name = setup.prescription.name;
   s.wavelength_m = t.options.wavelength_m;
-  const optics::ParaxialResult para = optics::analyse_paraxial(setup.prescription, s.wavelength_m);
+  const optics::Prescription& traced = t.prescription;  // with any automatic semi-diameters
+  const optics::ParaxialResult para = optics::analyse_paraxial(traced, s.wavelength_m);
   s.efl_m = para.efl_m;
   s.bfl_m = para.bfl_m;
   s.epd_m = para.entrance_pupil_diameter_m;
   s.f_number = para.f_number;
   s.total_track_m = para.total_track_m;
-  const optics::BestFocus focus = optics::best_focus(setup.prescription, s.wavelength_m);
+  const optics::BestFocus focus = optics::best_focus(traced, s.wavelength_m);
   s.spot_paraxial_rms_m = focus.paraxial_rms_radius_m;
   s.spot_best_rms_m = focus.rms_radius_m;
   s.best_focus_shift_m = focus.shift_m;
@@ -72,7 +73,7 @@ std::string lens_summary_text(const LensSummary& s) {
 }
 
 plot::Figure lens_summary_figure(const LensSetup& lens, const LensSummary& s) {
-  return lens_layout_figure(lens.prescription, s.wavelength_m, s.field_corner_rad);
+  return lens_layout_figure(lens.lens.prescription, s.wavelength_m, s.field_corner_rad);
 }
 
 }  // namespace stray::study

@@ -119,6 +119,7 @@ void setup_optics(RunSetup& r) {
     r.focal_mask = scenario_field_rectangle(s, f);
   }
   r.exit_receiver = raytrace::Receiver::exit_aperture(r.aperture_radius_m);
+  if (r.lens) fit_lens_to_mask(*r.lens, r.focal_mask, r.aperture_radius_m);
   r.focal_receiver = r.lens ? lens_receiver(*r.lens, r.aperture_radius_m, r.focal_mask)
                             : raytrace::Receiver::focal_plane(r.aperture_radius_m, f, r.focal_mask);
 }
