@@ -8,6 +8,8 @@
 // the file line where it was given.
 #include "study/run_setup.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -73,7 +75,7 @@ TEST(RunSetup, StarTrackerIsAnArray) {
 }
 
 std::string setup_error(const std::string& toml) {
-  const fs::path dir = fs::temp_directory_path() / "stray_run_setup_test";
+  const fs::path dir = fs::temp_directory_path() / ("stray_run_setup_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / "s.toml";
   std::ofstream(p) << toml;

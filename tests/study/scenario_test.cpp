@@ -4,6 +4,8 @@
 // against the scenario file's folder; --set overrides are checked like the file.
 #include "study/scenario.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -19,7 +21,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path write_temp(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "stray_scenario_test";
+  const fs::path dir = fs::temp_directory_path() / ("stray_scenario_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / name;
   std::ofstream(p) << text;
