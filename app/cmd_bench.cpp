@@ -109,9 +109,9 @@ nlohmann::json lens_bench(const geometry::BaffleDesign& design, const raytrace::
   const std::string file = std::string(STRAY_LENS_DIR) + "/double_gauss_US583336-2.zmx";
   study::LensSetup lens = study::load_lens(file, raytrace::TracedLensOptions{}, r);
   study::fit_lens_to_mask(lens, rectangle(lens.lens.efl_m), r);
-  const study::FocalScene focal = study::focal_scene_with_lens(design.mesh, lens, rules);
-  const raytrace::PstProblem traced = study::pst_problem(
-      *focal.scene, focal.rules, study::lens_receiver(lens, r, rectangle(lens.lens.efl_m)), focal.first_lens_part);
+  const study::TraceProblem through_lens =
+      study::trace_problem(design.mesh, rules, study::lens_receiver(lens, r, rectangle(lens.lens.efl_m)), &lens);
+  const raytrace::PstProblem& traced = through_lens.problem;
   nlohmann::json per_angle = nlohmann::json::object();
   double t_ideal = 0, t_traced = 0;  // seconds per path, summed over the angles
   for (double a : {10.0, 30.0, 60.0}) {

@@ -286,15 +286,11 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
   for (double a : job.angles_deg)
     if (a < 0 || a > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", a);
   // With a traced lens: one scene of the baffle, the lens's mechanical parts and optical surfaces.
-  std::optional<study::FocalScene> lens_scene;
-  if (job.lens) lens_scene = study::focal_scene_with_lens(job.mesh, *job.lens, job.rules);
-  std::optional<raytrace::Scene> baffle_scene;
-  if (!lens_scene) baffle_scene.emplace(job.mesh);
-  const raytrace::Scene& scene = lens_scene ? *lens_scene->scene : *baffle_scene;
-  const raytrace::PstProblem problem =
-      lens_scene ? study::pst_problem(scene, lens_scene->rules, job.receiver, lens_scene->first_lens_part)
-                 : study::pst_problem(scene, job.rules, job.receiver);
-  if (!lens_scene && (scene.upper_m().z() <= 0 || scene.lower_m().z() < -1e-6))
+  const study::TraceProblem traced =
+      study::trace_problem(job.mesh, job.rules, job.receiver, job.lens ? &*job.lens : nullptr);
+  const raytrace::PstProblem& problem = traced.problem;
+  const raytrace::Scene& scene = *problem.scene;
+  if (!job.lens && (scene.upper_m().z() <= 0 || scene.lower_m().z() < -1e-6))
     log_warn("{}: mesh spans z = {:.4g} … {:.4g} mm; the sensor frame expects the baffle over 0 ≤ z ≤ L",
              job.mesh_label, scene.lower_m().z() * kMToMm, scene.upper_m().z() * kMToMm);
 

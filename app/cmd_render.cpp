@@ -143,18 +143,13 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
       o.size_mm > 0 ? o.size_mm * kMmToM : 1.25 * std::max(slit_extent_m, 2 * f_m * std::tan(deg_to_rad(theta)));
 
   const geometry::Mesh mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
-  std::optional<study::FocalScene> lens_scene;
-  std::optional<raytrace::Scene> baffle_scene;
-  if (lens) {
-    study::fit_lens_to_mask(*lens, mask, o.aperture_radius_mm * kMmToM);
-    lens_scene = study::focal_scene_with_lens(mesh, *lens, rules);
-  }
-  else baffle_scene.emplace(mesh);
   const double r_m = o.aperture_radius_mm * kMmToM;
-  const raytrace::PstProblem problem =
-      lens ? study::pst_problem(*lens_scene->scene, lens_scene->rules, study::lens_receiver(*lens, r_m, mask),
-                                lens_scene->first_lens_part)
-           : study::pst_problem(*baffle_scene, rules, raytrace::Receiver::focal_plane(r_m, f_m, mask));
+  if (lens) study::fit_lens_to_mask(*lens, mask, r_m);
+  const study::TraceProblem traced =
+      study::trace_problem(mesh, rules,
+                           lens ? study::lens_receiver(*lens, r_m, mask) : raytrace::Receiver::focal_plane(r_m, f_m, mask),
+                           lens ? &*lens : nullptr);
+  const raytrace::PstProblem& problem = traced.problem;
   raytrace::PstOptions options;
   options.paths_per_angle = o.rays;
   options.max_order = o.max_order;

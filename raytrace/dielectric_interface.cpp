@@ -25,8 +25,8 @@ bool refract(const Eigen::Vector3d& d, const Eigen::Vector3d& n, double eta, Eig
   return true;
 }
 
-InterfaceEvent sample_interface(const Eigen::Vector3d& d, const Eigen::Vector3d& normal_up, double index_above,
-                                double index_below, double coating_reflectance, Rng& rng) {
+InterfaceFork fork_interface(const Eigen::Vector3d& d, const Eigen::Vector3d& normal_up, double index_above,
+                             double index_below, double coating_reflectance) {
   // Orient the normal against the light: coming from above (d·n_up < 0) the light is in the
   // medium above and enters the one below.
   const bool from_above = d.dot(normal_up) < 0.0;
@@ -34,22 +34,26 @@ InterfaceEvent sample_interface(const Eigen::Vector3d& d, const Eigen::Vector3d&
   const double n1 = from_above ? index_above : index_below;
   const double n2 = from_above ? index_below : index_above;
   const double cos_i = std::min(1.0, -d.dot(n));
+  InterfaceFork f;
+  f.reflected = reflect(d, n).normalized();
+  if (!refract(d, n, n1 / n2, f.transmitted)) {
+    f.total_internal = true;
+    f.reflectance = 1.0;
+  } else {
+    f.reflectance = coating_reflectance >= 0.0 ? coating_reflectance : fresnel_reflectance(cos_i, n1, n2);
+  }
+  return f;
+}
+
+InterfaceEvent sample_interface(const Eigen::Vector3d& d, const Eigen::Vector3d& normal_up, double index_above,
+                                double index_below, double coating_reflectance, Rng& rng) {
+  const InterfaceFork f = fork_interface(d, normal_up, index_above, index_below, coating_reflectance);
   InterfaceEvent e;
-  Eigen::Vector3d t;
-  const bool can_refract = refract(d, n, n1 / n2, t);
-  if (!can_refract) {
-    e.total_internal = true;
-    e.reflectance = 1.0;
-  } else {
-    e.reflectance = coating_reflectance >= 0.0 ? coating_reflectance : fresnel_reflectance(cos_i, n1, n2);
-  }
-  const double u = rng.uniform();
-  if (!can_refract || u < e.reflectance) {
-    e.reflected = true;
-    e.direction = reflect(d, n).normalized();
-  } else {
-    e.direction = t;
-  }
+  e.total_internal = f.total_internal;
+  e.reflectance = f.reflectance;
+  const double u = rng.uniform();  // drawn under total internal reflection too: one draw per event
+  e.reflected = f.total_internal || u < f.reflectance;
+  e.direction = e.reflected ? f.reflected : f.transmitted;
   return e;
 }
 

@@ -25,6 +25,17 @@ bool refract(const Eigen::Vector3d& d, const Eigen::Vector3d& n, double eta, Eig
 // Mirror reflection of d about the unit normal n.
 inline Eigen::Vector3d reflect(const Eigen::Vector3d& d, const Eigen::Vector3d& n) { return d - 2.0 * d.dot(n) * n; }
 
+// Both outcomes of an event at an interface (no draw), for sample_interface and for splitting:
+// normal_up the surface's unit normal towards its +z side, index_above / index_below the media
+// there; coating_reflectance < 0 means uncoated (Fresnel).
+struct InterfaceFork {
+  Eigen::Vector3d reflected, transmitted;  // transmitted: unset under total internal reflection
+  double reflectance = 0.0;                // 1 under total internal reflection
+  bool total_internal = false;
+};
+InterfaceFork fork_interface(const Eigen::Vector3d& d, const Eigen::Vector3d& normal_up, double index_above,
+                             double index_below, double coating_reflectance);
+
 struct InterfaceEvent {
   Eigen::Vector3d direction;  // unit, the new direction of travel
   bool reflected = false;     // Fresnel/coating reflection or total internal reflection
@@ -32,8 +43,8 @@ struct InterfaceEvent {
   double reflectance = 0.0;   // R at this incidence (1 for TIR)
 };
 
-// One event at an interface: normal_up the surface's unit normal towards its +z side, index_above /
-// index_below the media there; coating_reflectance < 0 means uncoated (Fresnel). One uniform draw.
+// One event at an interface (the arguments of fork_interface): reflection with probability R.
+// One uniform draw.
 InterfaceEvent sample_interface(const Eigen::Vector3d& d, const Eigen::Vector3d& normal_up, double index_above,
                                 double index_below, double coating_reflectance, Rng& rng);
 

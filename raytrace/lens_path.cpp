@@ -41,32 +41,6 @@ namespace stray::raytrace {
 
 namespace {
 
-// Both outcomes of an event at an interface, as sample_interface (raytrace/dielectric_interface.h)
-// computes them, without its draw: for splitting.
-struct InterfaceFork {
-  Eigen::Vector3d reflected, transmitted;
-  double reflectance = 0.0;  // 1 under total internal reflection
-  bool total_internal = false;
-};
-
-InterfaceFork fork_interface(const Eigen::Vector3d& d, const Eigen::Vector3d& normal_up, double index_above,
-                             double index_below, double coating_reflectance) {
-  const bool from_above = d.dot(normal_up) < 0.0;
-  const Eigen::Vector3d n = from_above ? normal_up : Eigen::Vector3d(-normal_up);
-  const double n1 = from_above ? index_above : index_below;
-  const double n2 = from_above ? index_below : index_above;
-  const double cos_i = std::min(1.0, -d.dot(n));
-  InterfaceFork f;
-  f.reflected = reflect(d, n).normalized();
-  if (!refract(d, n, n1 / n2, f.transmitted)) {
-    f.total_internal = true;
-    f.reflectance = 1.0;
-  } else {
-    f.reflectance = coating_reflectance >= 0.0 ? coating_reflectance : fresnel_reflectance(cos_i, n1, n2);
-  }
-  return f;
-}
-
 // The specular chain of follow_optics, resumable and optionally split. `end` holds the chain's
 // progress (events so far, its first segment's record; a default ChainEnd starts a new chain) and
 // receives its end. With `split` false every event is a roulette (as follow_optics documents). With

@@ -34,7 +34,7 @@ raytrace::PstCurve trace_pst(const RunSetup& s, const raytrace::Scene& scene, co
 }
 
 raytrace::PstCurve trace_focal_pst(const RunSetup& s, const raytrace::Scene& scene, const std::string& label) {
-  const FocalTraceProblem focal = focal_trace_problem(s, scene);
+  const TraceProblem focal = focal_trace_problem(s, scene);
   return trace_pst(s, focal.problem, label);
 }
 

@@ -5,6 +5,7 @@
 
 #include "optics/lens_file.h"
 #include "raytrace/scene.h"
+#include "study/pst_trace.h"
 
 namespace stray::study {
 
@@ -43,6 +44,24 @@ FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& 
   f.scene = std::make_unique<raytrace::Scene>(mesh, lens.lens.surfaces);
   f.rules = rules_with_lens_defaults(rules);
   return f;
+}
+
+TraceProblem trace_problem(const geometry::Mesh& mesh, const std::vector<raytrace::MaterialRule>& rules,
+                           const raytrace::Receiver& receiver, const LensSetup* lens,
+                           const raytrace::Scene* baffle_scene) {
+  TraceProblem t;
+  if (lens) {
+    FocalScene focal = focal_scene_with_lens(mesh, *lens, rules);
+    t.scene = std::move(focal.scene);
+    t.problem = pst_problem(*t.scene, focal.rules, receiver, focal.first_lens_part);
+    return t;
+  }
+  if (!baffle_scene) {
+    t.scene = std::make_unique<raytrace::Scene>(mesh);
+    baffle_scene = t.scene.get();
+  }
+  t.problem = pst_problem(*baffle_scene, rules, receiver);
+  return t;
 }
 
 nlohmann::json traced_lens_json(const LensSetup& lens) {

@@ -56,6 +56,17 @@ FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& 
 // The placed lens as `stray pst --json` states it ({file, name, wavelength_nm, efl_mm, …}).
 nlohmann::json traced_lens_json(const LensSetup& lens);
 
+// A traced problem on the baffle `mesh` with `rules` and `receiver`: through `lens`'s focal scene
+// (above) when it is set, else on `baffle_scene`, or on a scene built here from `mesh` when that is
+// null. problem.scene points into `scene` (when built here) or `baffle_scene`.
+struct TraceProblem {
+  std::unique_ptr<raytrace::Scene> scene;
+  raytrace::PstProblem problem;
+};
+TraceProblem trace_problem(const geometry::Mesh& mesh, const std::vector<raytrace::MaterialRule>& rules,
+                           const raytrace::Receiver& receiver, const LensSetup* lens,
+                           const raytrace::Scene* baffle_scene = nullptr);
+
 // The traced lens's receiver: the exit disk of radius exit_radius_m for next-event estimation, the
 // mask (already built at the lens's EFL) on its detector.
 raytrace::Receiver lens_receiver(const LensSetup& lens, double exit_radius_m, const geometry::FocalMask& mask);

@@ -260,16 +260,8 @@ geometry::NSlitShape scenario_slit_shape(const Scenario& s, std::optional<double
   return shape;
 }
 
-FocalTraceProblem focal_trace_problem(const RunSetup& setup, const raytrace::Scene& baffle_scene) {
-  FocalTraceProblem f;
-  if (!setup.lens) {
-    f.problem = pst_problem(baffle_scene, setup.rules, setup.focal_receiver);
-    return f;
-  }
-  FocalScene lens_scene = focal_scene_with_lens(setup.mesh, *setup.lens, setup.rules);
-  f.lens_scene = std::move(lens_scene.scene);
-  f.problem = pst_problem(*f.lens_scene, lens_scene.rules, setup.focal_receiver, lens_scene.first_lens_part);
-  return f;
+TraceProblem focal_trace_problem(const RunSetup& setup, const raytrace::Scene& baffle_scene) {
+  return trace_problem(setup.mesh, setup.rules, setup.focal_receiver, setup.lens ? &*setup.lens : nullptr, &baffle_scene);
 }
 
 geometry::FocalMask scenario_field_rectangle(const Scenario& s, double focal_length_m) {

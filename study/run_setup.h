@@ -74,14 +74,10 @@ struct RunSetup {
 // Throws InputError naming the key and where it was given.
 RunSetup setup_run(const Scenario& scenario, bool quick, std::uint64_t seed);
 
-// The focal receiver's problem of a run: on the baffle's own scene with the ideal lens, or on a
-// scene of the baffle, the lens's mechanical parts and its optical surfaces (study/lens_setup.h)
-// with the traced lens. The problem points into `baffle_scene` or into lens_scene.
-struct FocalTraceProblem {
-  std::unique_ptr<raytrace::Scene> lens_scene;
-  raytrace::PstProblem problem;
-};
-FocalTraceProblem focal_trace_problem(const RunSetup& setup, const raytrace::Scene& baffle_scene);
+// The focal receiver's problem of a run (study/lens_setup.h trace_problem): on the baffle's own
+// scene with the ideal lens, or on the scene of the baffle, the lens's mechanical parts and its
+// optical surfaces with the traced lens.
+TraceProblem focal_trace_problem(const RunSetup& setup, const raytrace::Scene& baffle_scene);
 
 // The scenario's N-slit (focal_plane.slit_*; the width from slit_width_deg or the solid angle B),
 // or with `width_rad` that width instead (an override: an error then names no scenario key).

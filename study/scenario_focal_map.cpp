@@ -28,7 +28,7 @@ ScenarioFocalMap scenario_focal_map(const RunSetup& setup, double h_km, double p
   }
 
   const raytrace::Scene scene(setup.mesh);
-  const FocalTraceProblem focal = focal_trace_problem(setup, scene);
+  const TraceProblem focal = focal_trace_problem(setup, scene);
   const raytrace::PstProblem& problem = focal.problem;
   const bool lit = !source.directions.empty() && source.total_normal_irradiance_w_m2 > 0;
   if (lit) {

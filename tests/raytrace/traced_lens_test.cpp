@@ -134,15 +134,21 @@ TEST(DielectricInterface, FresnelSnellAndTotalInternalReflection) {
   EXPECT_NEAR(static_cast<double>(reflected) / draws, r0, 3 * sigma);
 }
 
-TEST(TracedLens, PlaneParallelPlateTransmissionAndGhosts) {
-  const double n = optics::GlassCatalog::standard().index("N-BK7", kWavelength);
-  const double R = std::pow((n - 1) / (n + 1), 2), T = 1 - R;
+// A 5 mm plate of index n (radius 20 mm, front 1 mm below the exit plane), a non-reflecting
+// detector 50 mm below.
+std::vector<OpticalSurface> plate_surfaces(double n) {
   std::vector<OpticalSurface> s(3);
   for (auto& x : s) x.radius_m = 0.02;
   s[0].name = "plate_front", s[0].vertex_z_m = -0.001, s[0].index_above = 1.0, s[0].index_below = n;
   s[1].name = "plate_back", s[1].vertex_z_m = -0.006, s[1].index_above = n, s[1].index_below = 1.0;
   s[2].name = "detector", s[2].kind = OpticalSurface::Kind::detector, s[2].vertex_z_m = -0.05, s[2].reflectance = 0.0;
-  const Scene scene(geometry::Mesh{}, s);
+  return s;
+}
+
+TEST(TracedLens, PlaneParallelPlateTransmissionAndGhosts) {
+  const double n = optics::GlassCatalog::standard().index("N-BK7", kWavelength);
+  const double R = std::pow((n - 1) / (n + 1), 2), T = 1 - R;
+  const Scene scene(geometry::Mesh{}, plate_surfaces(n));
   const Receiver receiver = Receiver::traced_lens(0.012, 0.1, geometry::FocalMask::rectangle(0.012, 0.012),
                                                   Receiver::LensGeometry{-0.001, -0.05, 0.0});
   const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
@@ -169,12 +175,7 @@ TEST(TracedLens, PlaneParallelPlateTransmissionAndGhosts) {
 TEST(TracedLens, PlateGhostsBySplittingHaveTheirClosedForm) {
   const double n = optics::GlassCatalog::standard().index("N-BK7", kWavelength);
   const double R = std::pow((n - 1) / (n + 1), 2), T = 1 - R;
-  std::vector<OpticalSurface> s(3);
-  for (auto& x : s) x.radius_m = 0.02;
-  s[0].name = "plate_front", s[0].vertex_z_m = -0.001, s[0].index_above = 1.0, s[0].index_below = n;
-  s[1].name = "plate_back", s[1].vertex_z_m = -0.006, s[1].index_above = n, s[1].index_below = 1.0;
-  s[2].name = "detector", s[2].kind = OpticalSurface::Kind::detector, s[2].vertex_z_m = -0.05, s[2].reflectance = 0.0;
-  const Scene scene(geometry::Mesh{}, s);
+  const Scene scene(geometry::Mesh{}, plate_surfaces(n));
   const Receiver receiver =
       Receiver::traced_lens(0.012, 0.1, geometry::FocalMask::disk(0.0125), Receiver::LensGeometry{-0.001, -0.05, 0.0});
   const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
