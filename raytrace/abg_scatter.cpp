@@ -2,49 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 #include "core/error.h"
 #include "core/units.h"
+#include "raytrace/quadrature.h"
 
 namespace stray::raytrace {
 namespace {
 
-constexpr int kTableSize = 1025;
 constexpr int kMaxProposals = 1'000'000;  // acceptance ≥ ~1/8, so never reached in practice
-
-// Adaptive Simpson quadrature to relative tolerance tol of the integral's magnitude.
-double simpson_step(const std::function<double(double)>& f, double a, double b, double fa, double fm,
-                    double fb, double whole, double tol, int depth) {
-  const double m = 0.5 * (a + b);
-  const double lm = 0.5 * (a + m), rm = 0.5 * (m + b);
-  const double flm = f(lm), frm = f(rm);
-  const double left = (m - a) / 6 * (fa + 4 * flm + fm);
-  const double right = (b - m) / 6 * (fm + 4 * frm + fb);
-  const double delta = left + right - whole;
-  if (depth <= 0 || std::abs(delta) <= 15 * tol) return left + right + delta / 15;
-  return simpson_step(f, a, m, fa, flm, fm, left, tol / 2, depth - 1) +
-         simpson_step(f, m, b, fm, frm, fb, right, tol / 2, depth - 1);
-}
-
-double integrate(const std::function<double(double)>& f, double a, double b, double rel_tol) {
-  if (!(b > a)) return 0.0;
-  // A coarse pass fixes the absolute tolerance, then 16 panels refine adaptively.
-  const int panels = 16;
-  double coarse = 0.0;
-  for (int i = 0; i < panels; ++i) {
-    const double x0 = a + (b - a) * i / panels, x1 = a + (b - a) * (i + 1) / panels;
-    coarse += (x1 - x0) / 6 * (f(x0) + 4 * f(0.5 * (x0 + x1)) + f(x1));
-  }
-  const double tol = rel_tol * std::max(std::abs(coarse), 1e-300) / panels;
-  double sum = 0.0;
-  for (int i = 0; i < panels; ++i) {
-    const double x0 = a + (b - a) * i / panels, x1 = a + (b - a) * (i + 1) / panels;
-    const double f0 = f(x0), fm = f(0.5 * (x0 + x1)), f1 = f(x1);
-    sum += simpson_step(f, x0, x1, f0, fm, f1, (x1 - x0) / 6 * (f0 + 4 * fm + f1), tol, 40);
-  }
-  return sum;
-}
 
 }  // namespace
 
@@ -60,14 +26,14 @@ AbgScatter::AbgScatter(const AbgParameters& params, const std::string& label) : 
     throw_input_error("{}: ABg B^(2/g) = {} is out of floating-point range; choose a larger B or g", label, b_prime_);
   envelope_c_ = std::max(1.0, std::pow(2.0, p_.g / 2 - 1));
   p_exp_ = 1.0 - p_.g / 2;
-  z_table_.resize(kTableSize);
-  for (int i = 0; i < kTableSize; ++i)
-    z_table_[i] = lobe_reflectance_exact(0.5 * kPi * i / (kTableSize - 1));
-  for (int i = 0; i < kTableSize; ++i) {
-    if (z_table_[i] + p_.lambert > 1.0)
+  z_table_ = IncidenceTable([&](double theta) { return lobe_reflectance_exact(theta); });
+  constexpr int kNodes = IncidenceTable::kNodes;
+  for (int i = 0; i < kNodes; ++i) {
+    const double z = z_table_.nodes()[static_cast<std::size_t>(i)];
+    if (z + p_.lambert > 1.0)
       throw_input_error("{}: hemispherical reflectance {:.6g} > 1 at incidence {:.3g}° (the surface would "
                         "return more power than it receives); lower A or the Lambertian floor",
-                        label, z_table_[i] + p_.lambert, 90.0 * i / (kTableSize - 1));
+                        label, z + p_.lambert, 90.0 * i / (kNodes - 1));
   }
 }
 
@@ -104,23 +70,9 @@ double AbgScatter::lobe_reflectance_exact(double theta_i_rad) const {
   return z;
 }
 
-double AbgScatter::lobe_reflectance(double theta_i_rad) const {
-  const double x = std::clamp(theta_i_rad, 0.0, 0.5 * kPi) / (0.5 * kPi) * (kTableSize - 1);
-  const int i = std::min(static_cast<int>(x), kTableSize - 2);
-  const double w = x - i;
-  // Catmull-Rom cubic through the four nearest nodes (ends mirrored: Z is even about θi = 0).
-  auto node = [&](int k) {
-    if (k < 0) return z_table_[static_cast<std::size_t>(-k)];
-    if (k >= kTableSize) return 2 * z_table_[kTableSize - 1] - z_table_[static_cast<std::size_t>(2 * (kTableSize - 1) - k)];
-    return z_table_[static_cast<std::size_t>(k)];
-  };
-  const double p0 = node(i - 1), p1 = node(i), p2 = node(i + 1), p3 = node(i + 2);
-  return p1 + 0.5 * w * (p2 - p0 + w * (2 * p0 - 5 * p1 + 4 * p2 - p3 + w * (3 * (p1 - p2) + p3 - p0)));
-}
+double AbgScatter::lobe_reflectance(double theta_i_rad) const { return z_table_(theta_i_rad); }
 
-double AbgScatter::max_albedo() const {
-  return *std::max_element(z_table_.begin(), z_table_.end()) + p_.lambert;
-}
+double AbgScatter::max_albedo() const { return z_table_.max() + p_.lambert; }
 
 double AbgScatter::albedo(const Eigen::Vector3d& wi) const {
   if (wi.z() <= 0) return 0.0;

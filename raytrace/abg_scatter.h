@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 
 #include "core/random.h"
+#include "raytrace/incidence_table.h"
 #include "raytrace/scatter_sample.h"
 
 namespace stray::raytrace {
@@ -56,7 +57,7 @@ class AbgScatter {
   double lobe(double r) const;  // A/(B + r^g)
   AbgParameters p_;
   double b_prime_ = 0.0, envelope_c_ = 1.0, p_exp_ = 0.0;
-  std::vector<double> z_table_;  // Z at θi = i·(π/2)/(n−1)
+  IncidenceTable z_table_;  // Z(θi)
 };
 
 }  // namespace stray::raytrace

@@ -21,6 +21,7 @@ namespace stray::raytrace {
 namespace {
 
 constexpr std::uint64_t kAdjointStream = 0xad701a7ULL;  // stream id apart from the forward angle indices
+constexpr double kPupilScatterChance = 0.5;  // lumped lens scatter: probability of the scattered branch
 
 struct Start {
   Ray ray;
@@ -68,7 +69,8 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   const Scene& scene = *problem.scene;
   const Receiver& receiver = problem.receiver;
   const bool traced = receiver.traced();
-  const std::size_t parts = scene.part_count();
+  const LensScatter* lens = receiver.lens_scatter();
+  const std::size_t parts = problem.tally_part_count();
   const std::size_t n_dirs = directions.size();
   const std::uint64_t n_paths = options.paths_per_angle;
   const std::uint64_t n_blocks = (n_paths + kPathsPerBlock - 1) / kPathsPerBlock;
@@ -111,7 +113,44 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
         double throughput = 1.0;
         int first_part = -1;
         bool reflected = false, optics_scatter = false;
-        for (int order = 1; order <= options.max_order; ++order) {
+        int pupil_events = 0;  // 1 when the path scattered at the lumped lens scatter's pupil
+        if (lens) {
+          // The pupil is the adjoint path's first vertex: light of the source directions that reaches
+          // it unobstructed is scattered towards the start direction (order 1) ...
+          const Eigen::Vector3d d_out = -ray.direction;  // the light's direction into the lens
+          for (std::size_t j = 0; j < n_dirs; ++j) {
+            const double cos_in = towards[j].z();
+            if (cos_in <= 0) continue;
+            const Eigen::Vector3d d_in = -towards[j];
+            const double f = lens->eval(d_in, d_out);
+            if (!(f > 0)) continue;
+            if (scene.occluded(Ray{ray.origin_m, towards[j]})) continue;
+            const double v = start.weight * f * cos_in;
+            scores[j] += v;
+            tallies[j].by_order[1] += v;
+            tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::optics_scatter)] += v;
+            for (std::size_t i = 0; i < lens->term_count(); ++i)
+              tallies[j].by_part[problem.lens_scatter_part(i)] += v * lens->term_eval(i, d_in, d_out) / f;
+          }
+          // ... then the path goes on either unscattered (the specular transmittance) or from an
+          // incoming direction sampled from the scatter (raytrace/lens_scatter.h), half and half.
+          const bool can_scatter = options.max_order >= 2;
+          if (can_scatter && rng.uniform() < kPupilScatterChance) {
+            const LensScatter::Incoming in = lens->sample_incoming(d_out, rng);
+            if (!in.valid) {
+              for (std::size_t j = 0; j < n_dirs; ++j) tallies[j].add_path(PathScore{0.0, scores[j]});
+              continue;
+            }
+            throughput *= in.weight / kPupilScatterChance;
+            ray.direction = -in.d_in;
+            pupil_events = 1;
+            first_part = static_cast<int>(problem.lens_scatter_part(in.term));
+            optics_scatter = true;
+          } else {
+            throughput *= lens->specular_transmittance(d_out) / (can_scatter ? 1.0 - kPupilScatterChance : 1.0);
+          }
+        }
+        for (int order = 1 + pupil_events; order <= options.max_order; ++order) {
           Hit hit;
           if (traced) {
             // Through the lens's specular chain (refraction, Fresnel, detector reflection).
@@ -174,7 +213,7 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
     Tally total(options.max_order, parts);
     for (std::uint64_t b = 0; b < n_blocks; ++b) total.merge(blocks[b * n_dirs + j]);
     PstPoint point = finalize(total, rad_to_deg(directions[j].theta_rad), rad_to_deg(directions[j].psi_rad),
-                              scene.part_names());
+                              problem.tally_part_names());
     // Combine with the forward direct part (independent estimates: variances add).
     const PstPoint& d = direct.points[j];
     point.direct = d.direct;

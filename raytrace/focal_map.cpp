@@ -44,9 +44,7 @@ PstProblem map_problem(const PstProblem& problem, const FocalMapSpec& spec) {
   STRAY_CHECK(spec.cols > 0 && spec.rows > 0 && spec.width_m > 0 && spec.height_m > 0);
   PstProblem mapped = problem;
   const geometry::FocalMask rectangle = geometry::FocalMask::rectangle(spec.width_m / 2, spec.height_m / 2);
-  const Receiver& r = problem.receiver;
-  mapped.receiver = r.traced() ? Receiver::traced_lens(r.aperture_radius_m(), r.focal_length_m(), rectangle, r.lens())
-                               : Receiver::focal_plane(r.aperture_radius_m(), r.focal_length_m(), rectangle);
+  mapped.receiver = problem.receiver.with_mask(rectangle);
   return mapped;
 }
 
@@ -58,7 +56,7 @@ FocalMapResult map_paths(const PstProblem& mapped, const PstOptions& options, co
   STRAY_CHECK(options.max_order >= 0 && options.paths_per_angle > 0);
   const Receiver& receiver = mapped.receiver;
   const double hx = spec.width_m / 2, hy = spec.height_m / 2;
-  const std::size_t parts = mapped.scene->part_count();
+  const std::size_t parts = mapped.tally_part_count();
   const std::uint64_t n_paths = options.paths_per_angle;
   const std::size_t n_blocks = static_cast<std::size_t>((n_paths + kPathsPerBlock - 1) / kPathsPerBlock);
   const std::size_t blocks_per_chunk = (n_blocks + kMaxChunks - 1) / kMaxChunks;
@@ -109,7 +107,7 @@ FocalMapResult map_paths(const PstProblem& mapped, const PstOptions& options, co
   for (double& e : result.irradiance_w_m2) e /= pixel_area;
   Tally total(options.max_order, parts);
   for (const Tally& t : block_tallies) total.merge(t);
-  result.pst = finalize(total, theta_deg, psi_deg, mapped.scene->part_names());
+  result.pst = finalize(total, theta_deg, psi_deg, mapped.tally_part_names());
   return result;
 }
 

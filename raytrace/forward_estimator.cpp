@@ -26,18 +26,52 @@ namespace {
 void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
   const Scene& scene = *c.problem.scene;
   const Receiver& receiver = c.problem.receiver;
+  const LensScatter* lens = receiver.lens_scatter();  // the ideal lens's lumped scatter, if any
   PathScore score;
-  auto add = [&](double value, int order, int part, const Eigen::Vector3d& direction) {
+  auto add = [&](double value, int order, std::size_t part, const Eigen::Vector3d& direction, Mechanism mechanism) {
     const double v = value * c.score_scale;
     if (c.hook) (*c.hook)(receiver.landing_point_m(direction), v, order);
     if (order == 0) {
       score.direct += v;
     } else {
       score.scattered += v;
-      tally.by_part[static_cast<std::size_t>(part)] += v;
+      tally.by_part[part] += v;
     }
     tally.by_order[static_cast<std::size_t>(order)] += v;
-    tally.by_mechanism[static_cast<std::size_t>(order == 0 ? Mechanism::direct : Mechanism::baffle)] += v;
+    tally.by_mechanism[static_cast<std::size_t>(mechanism)] += v;
+  };
+  auto add_specular = [&](double value, int order, int part, const Eigen::Vector3d& direction) {
+    add(value, order, static_cast<std::size_t>(std::max(part, 0)), direction,
+        order == 0 ? Mechanism::direct : Mechanism::baffle);
+  };
+  // Light of direction d_in crossing the pupil with weight w (already weighted against the other
+  // technique that reaches the pupil) scattered by the lumped lens scatter onto the mask: next-event
+  // estimation (a uniform mask point: every direction to it lands there) and BSDF sampling, by the
+  // balance heuristic; each term's share goes to its own part. No ray: the ideal lens is behind.
+  auto score_pupil = [&](double w, int order, const Eigen::Vector3d& d_in) {
+    const double fl = receiver.focal_length_m(), area = receiver.mask().area_m2();
+    auto mask_pdf = [&](const Eigen::Vector3d& d) { const double cg = -d.z(); return fl * fl / (area * cg * cg * cg); };
+    auto split = [&](double value, const Eigen::Vector3d& d) {
+      const double total = lens->eval(d_in, d);
+      if (!(total > 0)) return;
+      for (std::size_t i = 0; i < lens->term_count(); ++i) {
+        const double fi = lens->term_eval(i, d_in, d);
+        if (fi > 0) add(value * fi / total, order, c.problem.lens_scatter_part(i), d, Mechanism::optics_scatter);
+      }
+    };
+    const Eigen::Vector2d m = receiver.mask().sample_uniform(rng.uniform(), rng.uniform());
+    const Eigen::Vector3d d = Eigen::Vector3d(m.x(), m.y(), -fl).normalized();
+    const double bsdf = lens->eval(d_in, d);
+    if (bsdf > 0) {
+      const double p_m = mask_pdf(d), p_b = lens->pdf(d_in, d);
+      split(w * bsdf * (-d.z()) / (p_m + p_b), d);  // w·f·cos γ/p_m · p_m/(p_m + p_b)
+    }
+    const LensScatter::Sample s = lens->sample(d_in, rng);
+    if (s.valid) {
+      const Eigen::Vector2d landing = receiver.landing_point_m(s.direction);
+      if (receiver.mask().transmits(landing.x(), landing.y()))
+        split(w * lens->tis(d_in) * s.pdf_sr / (s.pdf_sr + mask_pdf(s.direction)), s.direction);
+    }
   };
 
   double throughput = 1.0;
@@ -52,14 +86,23 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     const Receiver::Crossing crossing = receiver.cross(ray.origin_m, ray.direction, hit.distance_m);
     if (crossing.through_aperture) {
       tally.energy.received += throughput;
+      const double transmitted = lens ? throughput * lens->specular_transmittance(ray.direction) : throughput;
       if (crossing.detected) {
         if (counts_on_crossing || !c.nee) {
-          add(throughput, order, last_part, ray.direction);
+          add_specular(transmitted, order, last_part, ray.direction);
         } else if (c.mis) {
           // Balance heuristic against next-event estimation of the same direction.
           const double p_nee = receiver.connection_pdf(prev_vertex, ray.direction);
-          add(throughput * prev_pdf / (prev_pdf + p_nee), order, last_part, ray.direction);
+          add_specular(transmitted * prev_pdf / (prev_pdf + p_nee), order, last_part, ray.direction);
         }
+      }
+      if (lens && order < c.options.max_order) {
+        // The lumped lens scatter; against next-event estimation onto the pupil disk.
+        if (counts_on_crossing || !c.nee)
+          score_pupil(throughput, order + 1, ray.direction);
+        else if (c.mis)
+          score_pupil(throughput * prev_pdf / (prev_pdf + receiver.disk_connection_pdf(prev_vertex, ray.direction)),
+                      order + 1, ray.direction);
       }
       break;
     }
@@ -98,7 +141,26 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
             // With MIS: f·cos·G·p_nee/(p_nee + p_bsdf), p_nee = 1/G; bounded even where G diverges
             // (wall points next to the aperture rim).
             const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
-            add(throughput * f * wo.z() * link.factor * mis_weight, order, hit.part, link.direction);
+            const double t = lens ? lens->specular_transmittance(link.direction) : 1.0;
+            add_specular(throughput * f * wo.z() * link.factor * mis_weight * t, order, hit.part, link.direction);
+          }
+        }
+      }
+    }
+    // ... and onto the pupil of the lumped lens scatter (a uniform point of the aperture disk).
+    if (lens && c.nee && !model.is_specular() && order < c.options.max_order) {
+      const Receiver::Connection link = receiver.sample_disk_connection(p, rng);
+      if (link.valid) {
+        const Eigen::Vector3d wo = frame.to_local(link.direction);
+        const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
+        if (f > 0) {
+          Ray shadow;
+          shadow.origin_m = scene.leave_surface(p, n, link.direction);
+          shadow.direction = link.direction;
+          shadow.tfar_m = link.distance_m - scene.offset_m();
+          if (!scene.occluded(shadow)) {
+            const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
+            score_pupil(throughput * f * wo.z() * link.factor * mis_weight, order + 1, link.direction);
           }
         }
       }
@@ -235,7 +297,7 @@ PstPoint estimate_forward_mixture(const PstProblem& problem, std::span<const Sou
   STRAY_CHECK(problem.materials.size() == problem.scene->part_count());
   STRAY_CHECK(options.max_order >= 0);
   const MixtureSource source(problem, directions, weights);
-  const std::size_t parts = problem.scene->part_count();
+  const std::size_t parts = problem.tally_part_count();
   const std::uint64_t n_paths = options.paths_per_angle;
   const std::size_t n_blocks = static_cast<std::size_t>((n_paths + kPathsPerBlock - 1) / kPathsPerBlock);
   // Under MPI this rank traces only the blocks it owns (core/work_share.h).
@@ -256,7 +318,7 @@ PstPoint estimate_forward_mixture(const PstProblem& problem, std::span<const Sou
   sum_tallies_across_ranks(block_tallies);
   Tally sum(options.max_order, parts);
   for (const Tally& t : block_tallies) sum.merge(t);
-  return finalize(sum, 0.0, 0.0, problem.scene->part_names());
+  return finalize(sum, 0.0, 0.0, problem.tally_part_names());
 }
 
 PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirection> directions,
@@ -264,7 +326,7 @@ PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirec
   STRAY_CHECK(problem.scene != nullptr);
   STRAY_CHECK(problem.materials.size() == problem.scene->part_count());
   STRAY_CHECK(options.max_order >= 0);
-  const std::size_t parts = problem.scene->part_count();
+  const std::size_t parts = problem.tally_part_count();
   const std::uint64_t n_paths = options.paths_per_angle;
   const std::uint64_t blocks_per_angle = (n_paths + kPathsPerBlock - 1) / kPathsPerBlock;
   const std::size_t n_tasks = directions.size() * blocks_per_angle;
@@ -311,7 +373,7 @@ PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirec
     Tally total(options.max_order, parts);
     for (std::uint64_t b = 0; b < blocks_per_angle; ++b) total.merge(block_tallies[angle * blocks_per_angle + b]);
     curve.points.push_back(finalize(total, rad_to_deg(directions[angle].theta_rad),
-                                    rad_to_deg(directions[angle].psi_rad), problem.scene->part_names()));
+                                    rad_to_deg(directions[angle].psi_rad), problem.tally_part_names()));
   }
   return curve;
 }

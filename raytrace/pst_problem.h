@@ -27,6 +27,20 @@ struct PstProblem {
   // Parts from this index on belong to the lens (its mechanical mesh parts, appended after the
   // baffle's, and the optical surfaces): a scatter there is "optics_scatter" in by_mechanism.
   std::size_t first_lens_part = std::numeric_limits<std::size_t>::max();
+
+  // Tallies' parts: the scene's, then one per term of the receiver's lumped lens scatter
+  // ("lens_scatter:TERM", raytrace/lens_scatter.h), where a score scattered there last is counted.
+  std::size_t tally_part_count() const {
+    const LensScatter* s = receiver.lens_scatter();
+    return scene->part_count() + (s ? s->term_count() : 0);
+  }
+  std::vector<std::string> tally_part_names() const {
+    std::vector<std::string> names = scene->part_names();
+    if (const LensScatter* s = receiver.lens_scatter())
+      for (std::size_t i = 0; i < s->term_count(); ++i) names.push_back("lens_scatter:" + s->term(i).description);
+    return names;
+  }
+  std::size_t lens_scatter_part(std::size_t term) const { return scene->part_count() + term; }
 };
 
 enum class PstMethod {

@@ -34,6 +34,20 @@ Receiver Receiver::traced_lens(double radius_m, double efl_m, const geometry::Fo
   return r;
 }
 
+Receiver Receiver::with_lens_scatter(std::shared_ptr<const LensScatter> scatter) const {
+  STRAY_CHECK(kind_ == Kind::focal || !scatter || scatter->empty());
+  Receiver r = *this;
+  r.scatter_ = std::move(scatter);
+  return r;
+}
+
+Receiver Receiver::with_mask(const geometry::FocalMask& mask) const {
+  STRAY_CHECK(kind_ != Kind::exit);
+  Receiver r = *this;
+  r.mask_ = mask;
+  return r;
+}
+
 double Receiver::averaging_area_m2() const {
   return kind_ == Kind::exit ? kPi * radius_m_ * radius_m_ : mask_.area_m2();
 }
@@ -57,23 +71,9 @@ Receiver::Crossing Receiver::cross(const Eigen::Vector3d& o, const Eigen::Vector
 
 Receiver::Connection Receiver::sample_connection(const Eigen::Vector3d& p, Rng& rng) const {
   STRAY_CHECK(kind_ != Kind::lens);  // the traced lens has its own techniques (raytrace/lens_path.cpp)
+  if (kind_ != Kind::focal) return sample_disk_connection(p, rng);
   Connection c;
   if (!(p.z() > 0)) return c;
-  if (kind_ != Kind::focal) {
-    // Uniform point on the disk.
-    const double r = radius_m_ * std::sqrt(rng.uniform());
-    const double phi = 2 * kPi * rng.uniform();
-    const Eigen::Vector3d y(r * std::cos(phi), r * std::sin(phi), 0.0);
-    const Eigen::Vector3d v = y - p;
-    const double dist = v.norm();
-    c.direction = v / dist;
-    const double cos_r = -c.direction.z();
-    if (!(cos_r > 0)) return c;
-    c.distance_m = dist;
-    c.factor = cos_r * kPi * radius_m_ * radius_m_ / (dist * dist);
-    c.valid = true;
-    return c;
-  }
   // Focal: a uniform point on the mask, back through the lens to a direction.
   const Eigen::Vector2d m = mask_.sample_uniform(rng.uniform(), rng.uniform());
   const Eigen::Vector3d d = Eigen::Vector3d(m.x(), m.y(), -focal_length_m_).normalized();
@@ -94,11 +94,37 @@ double Receiver::connection_pdf(const Eigen::Vector3d& p, const Eigen::Vector3d&
   const double t = p.z() / (-d.z());
   const double x = p.x() + t * d.x(), y = p.y() + t * d.y();
   if (x * x + y * y > radius_m_ * radius_m_) return 0.0;
+  if (kind_ != Kind::focal) return disk_connection_pdf(p, d);
   const double cos_r = -d.z();
-  if (kind_ != Kind::focal) return t * t / (cos_r * kPi * radius_m_ * radius_m_);
   const Eigen::Vector2d m = landing_point_m(d);
   if (!mask_.transmits(m.x(), m.y())) return 0.0;
   return focal_length_m_ * focal_length_m_ / (mask_.area_m2() * cos_r * cos_r * cos_r);
+}
+
+Receiver::Connection Receiver::sample_disk_connection(const Eigen::Vector3d& p, Rng& rng) const {
+  Connection c;
+  if (!(p.z() > 0)) return c;
+  // Uniform point on the disk.
+  const double r = radius_m_ * std::sqrt(rng.uniform());
+  const double phi = 2 * kPi * rng.uniform();
+  const Eigen::Vector3d y(r * std::cos(phi), r * std::sin(phi), 0.0);
+  const Eigen::Vector3d v = y - p;
+  const double dist = v.norm();
+  c.direction = v / dist;
+  const double cos_r = -c.direction.z();
+  if (!(cos_r > 0)) return c;
+  c.distance_m = dist;
+  c.factor = cos_r * kPi * radius_m_ * radius_m_ / (dist * dist);
+  c.valid = true;
+  return c;
+}
+
+double Receiver::disk_connection_pdf(const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
+  if (!(p.z() > 0) || !(d.z() < 0)) return 0.0;
+  const double t = p.z() / (-d.z());
+  const double x = p.x() + t * d.x(), y = p.y() + t * d.y();
+  if (x * x + y * y > radius_m_ * radius_m_) return 0.0;
+  return t * t / (-d.z() * kPi * radius_m_ * radius_m_);
 }
 
 }  // namespace stray::raytrace

@@ -22,10 +22,13 @@
 //           (every ray of that direction crossing the lens lands on m); valid when the ray from p
 //           crosses the lens disk; G = 1/pdf(ω) = A_mask·cos³γ/f², cos γ = −ω_z. Sampling the mask
 //           instead of the lens avoids wasting shadow rays on directions outside the field.
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "core/random.h"
 #include "geometry/focal_mask.h"
+#include "raytrace/lens_scatter.h"
 
 namespace stray::raytrace {
 
@@ -44,6 +47,14 @@ class Receiver {
   };
   static Receiver traced_lens(double radius_m, double efl_m, const geometry::FocalMask& mask, const LensGeometry& lens);
   const LensGeometry& lens() const { return lens_; }
+
+  // The ideal lens with the lumped scatter of raytrace/lens_scatter.h in its aperture plane (focal
+  // only; an empty model is no scatter). The same receiver with another mask (focal maps).
+  Receiver with_lens_scatter(std::shared_ptr<const LensScatter> scatter) const;
+  Receiver with_mask(const geometry::FocalMask& mask) const;
+  // The lumped scatter, or nullptr when there is none.
+  const LensScatter* lens_scatter() const { return scatter_ && !scatter_->empty() ? scatter_.get() : nullptr; }
+  const std::shared_ptr<const LensScatter>& lens_scatter_model() const { return scatter_; }
 
   Kind kind() const { return kind_; }
   const char* name() const { return kind_ == Kind::exit ? "exit" : "focal"; }
@@ -72,6 +83,11 @@ class Receiver {
   // (= 1/G for a valid connection; 0 where it never goes). Used by multiple importance sampling.
   double connection_pdf(const Eigen::Vector3d& p_m, const Eigen::Vector3d& d) const;
 
+  // Next-event estimation onto the aperture disk itself (the exit receiver's technique, for any
+  // kind): the lumped lens scatter's pupil is reached this way, the light then scattered onto the mask.
+  Connection sample_disk_connection(const Eigen::Vector3d& p_m, Rng& rng) const;
+  double disk_connection_pdf(const Eigen::Vector3d& p_m, const Eigen::Vector3d& d) const;
+
   // Where a direction lands on the focal plane (metres); meaningful for d_z < 0.
   Eigen::Vector2d landing_point_m(const Eigen::Vector3d& d) const {
     return {focal_length_m_ * d.x() / (-d.z()), focal_length_m_ * d.y() / (-d.z())};
@@ -83,6 +99,7 @@ class Receiver {
   double focal_length_m_ = 0.0;
   geometry::FocalMask mask_ = geometry::FocalMask::disk(1.0);
   LensGeometry lens_;
+  std::shared_ptr<const LensScatter> scatter_;
 };
 
 }  // namespace stray::raytrace

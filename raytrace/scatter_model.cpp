@@ -8,9 +8,7 @@
 #include "core/error.h"
 
 namespace stray::raytrace {
-namespace {
-
-std::vector<double> parse_numbers(std::string_view list, std::string_view context) {
+std::vector<double> parse_number_list(std::string_view list, std::string_view context) {
   std::vector<double> values;
   std::size_t begin = 0;
   while (true) {
@@ -29,8 +27,6 @@ std::vector<double> parse_numbers(std::string_view list, std::string_view contex
   return values;
 }
 
-}  // namespace
-
 ScatterModel ScatterModel::parse(std::string_view text, std::string_view context) {
   const std::size_t colon = text.find(':');
   const std::string_view name = text.substr(0, colon);
@@ -39,7 +35,7 @@ ScatterModel ScatterModel::parse(std::string_view text, std::string_view context
   auto numbers = [&](std::size_t lo, std::size_t hi) {
     if (colon == std::string_view::npos)
       throw_input_error("{}: model '{}' needs parameters ({}:...)", context, name, name);
-    auto v = parse_numbers(params, context);
+    auto v = parse_number_list(params, context);
     if (v.size() < lo || v.size() > hi)
       throw_input_error("{}: model '{}' takes {} parameter(s), got {}", context, name,
                         lo == hi ? std::to_string(lo) : fmt::format("{} or {}", lo, hi), v.size());

@@ -8,11 +8,15 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 #include "raytrace/abg_scatter.h"
 #include "raytrace/simple_scatter.h"
 
 namespace stray::raytrace {
+
+// Comma-separated finite numbers ("1e-4,2,0.5"); InputError naming `context` otherwise.
+std::vector<double> parse_number_list(std::string_view list, std::string_view context);
 
 class ScatterModel {
  public:

@@ -1,0 +1,280 @@
+#include "raytrace/lens_scatter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/units.h"
+#include "optics/glass_catalog.h"
+#include "raytrace/particle_scatter.h"
+#include "raytrace/scatter_model.h"
+
+namespace stray::raytrace {
+namespace {
+
+constexpr double kMaxLevel = 1000.0;  // IEST-STD-CC1246E tabulates levels 1 … 1000
+
+double incidence(const Eigen::Vector3d& d) { return std::acos(std::clamp(-d.z(), 0.0, 1.0)); }
+Eigen::Vector2d beta_of(const Eigen::Vector3d& d) { return {d.x(), d.y()}; }
+Eigen::Vector3d down_of(const Eigen::Vector2d& b) {
+  return {b.x(), b.y(), -std::sqrt(std::max(0.0, 1.0 - b.squaredNorm()))};
+}
+
+// The directional integral Z(θi) of a lobe, tabulated.
+IncidenceTable disk_table(const RadialLobe& lobe) {
+  return IncidenceTable([&](double theta) { return lobe.disk_integral(std::sin(theta)); });
+}
+
+RadialLobe read_table(const std::filesystem::path& file, std::string_view context) {
+  std::ifstream in(file);
+  if (!in) throw_input_error("{}: cannot open lens scatter table '{}'", context, file.string());
+  std::string line;
+  int line_no = 0;
+  bool angle = false, header = false;
+  std::vector<double> r, h;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::string text = line.substr(first);
+    text.erase(std::remove_if(text.begin(), text.end(), [](char ch) { return ch == ' ' || ch == '\t'; }), text.end());
+    if (!header) {
+      if (text == "delta_beta,bsdf_sr") angle = false;
+      else if (text == "angle_deg,bsdf_sr") angle = true;
+      else
+        throw_input_error("{}:{}: the header must be 'delta_beta,bsdf_sr' or 'angle_deg,bsdf_sr' (got '{}')",
+                          file.string(), line_no, text);
+      header = true;
+      continue;
+    }
+    const std::string where = fmt::format("{}:{}", file.string(), line_no);
+    const std::vector<double> v = parse_number_list(text, where);
+    if (v.size() != 2) throw_input_error("{}: expected 2 columns, got {}", where, v.size());
+    double x = v[0];
+    if (angle) {
+      if (!(x > 0 && x < 90)) throw_input_error("{}: angle_deg must be in (0, 90) (got {})", where, x);
+      x = std::sin(deg_to_rad(x));
+    } else if (!(x > 0 && x <= 2)) {
+      throw_input_error("{}: delta_beta must be in (0, 2] (got {})", where, x);
+    }
+    if (!(v[1] > 0)) throw_input_error("{}: bsdf_sr must be positive (got {})", where, v[1]);
+    if (!r.empty() && !(x > r.back()))
+      throw_input_error("{}: {} must increase from row to row", where, angle ? "angle_deg" : "delta_beta");
+    r.push_back(x);
+    h.push_back(v[1]);
+  }
+  if (!header) throw_input_error("{}: empty lens scatter table (no header line)", file.string());
+  if (r.size() < 2) throw_input_error("{}: a lens scatter table needs at least two rows (got {})", file.string(), r.size());
+  return RadialLobe::from_points(std::move(r), std::move(h));
+}
+
+LensScatter::Term parse_term(std::string_view text, std::string_view context, double wavelength_m,
+                             const std::filesystem::path& base_dir) {
+  const std::size_t colon = text.find(':');
+  const std::string_view name = text.substr(0, colon);
+  const std::string_view params = colon == std::string_view::npos ? std::string_view{} : text.substr(colon + 1);
+  const std::string where = fmt::format("{} term '{}'", context, text);
+  if (colon == std::string_view::npos || params.empty())
+    throw_input_error("{}: needs parameters (abg:A,B,G | table:FILE.csv | roughness:SIGMA_NM | cl:LEVEL)", where);
+  LensScatter::Term t;
+  t.description = std::string(text);
+  auto numbers = [&](std::size_t lo, std::size_t hi) {
+    auto v = parse_number_list(params, where);
+    if (v.size() < lo || v.size() > hi)
+      throw_input_error("{}: takes {} to {} parameter(s), got {}", where, lo, hi, v.size());
+    return v;
+  };
+  auto surfaces = [&](const std::vector<double>& v, std::size_t at) {
+    const double n = v.size() > at ? v[at] : 1.0;
+    if (!(n >= 1 && n <= 100 && n == std::floor(n)))
+      throw_input_error("{}: SURFACES must be a whole number in [1, 100] (got {})", where, n);
+    return n;
+  };
+  if (name == "abg") {
+    const auto v = numbers(3, 3);
+    const double a = v[0], b = v[1], g = v[2];
+    if (!(a > 0)) throw_input_error("{}: A must be positive (got {})", where, a);
+    if (!(b > 0)) throw_input_error("{}: B must be positive (got {})", where, b);
+    if (!(g > 0 && g <= 4)) throw_input_error("{}: g must be in (0, 4] (got {})", where, g);
+    const double shoulder = std::pow(b, 1.0 / g);
+    if (!(shoulder > 1e-9)) throw_input_error("{}: B^(1/g) = {} is below 1e-9: the lobe is narrower than any lens", where, shoulder);
+    t.kind = LensScatter::TermKind::abg;
+    t.lobe = RadialLobe::from_function([&](double r) { return a / (b + std::pow(r, g)); }, std::min(1e-2, 1e-2 * shoulder));
+  } else if (name == "table") {
+    std::filesystem::path file{std::string(params)};
+    if (file.is_relative() && !base_dir.empty()) file = base_dir / file;
+    t.kind = LensScatter::TermKind::table;
+    t.lobe = read_table(file, where);
+  } else if (name == "roughness") {
+    const auto v = numbers(1, 4);
+    const double sigma_m = v[0] * 1e-9;
+    if (!(v[0] > 0 && v[0] <= 100)) throw_input_error("{}: SIGMA_NM must be in (0, 100] nm (got {})", where, v[0]);
+    t.surfaces = surfaces(v, 1);
+    const double l = v.size() > 2 ? v[2] : 0.01, s = v.size() > 3 ? v[3] : -2.0;
+    if (!(l > 1e-6 && l <= 1)) throw_input_error("{}: Harvey L must be in (1e-6, 1] (got {})", where, l);
+    if (!(s < 0 && s >= -4)) throw_input_error("{}: Harvey S must be in [-4, 0) (got {})", where, s);
+    const double n = optics::GlassCatalog::standard().index("N-BK7", wavelength_m);
+    const double x = 2 * kPi * (n - 1) * sigma_m / wavelength_m;
+    t.kind = LensScatter::TermKind::roughness;
+    t.tis_normal = t.surfaces * x * x;
+    t.lobe = RadialLobe::from_function([&](double r) { return std::pow(1 + (r / l) * (r / l), 0.5 * s); }, 1e-2 * l);
+  } else if (name == "cl") {
+    const auto v = numbers(1, 2);
+    if (!(v[0] >= 1 && v[0] <= kMaxLevel))
+      throw_input_error("{}: LEVEL must be in [1, {}] (IEST-STD-CC1246E), got {}", where, kMaxLevel, v[0]);
+    t.surfaces = surfaces(v, 1);
+    t.kind = LensScatter::TermKind::particles;
+    t.level = v[0];
+    t.tis_normal = t.surfaces * covered_fraction(t.level);
+    t.absorbed = t.tis_normal;
+    t.lobe = particle_diffraction_lobe(wavelength_m);
+  } else {
+    throw_input_error("{}: unknown lens scatter model '{}' (none, abg:A,B,G, table:FILE.csv, "
+                      "roughness:SIGMA_NM[,SURFACES[,L[,S]]], cl:LEVEL[,SURFACES])", where, name);
+  }
+  t.lobe_disk = disk_table(t.lobe);
+  return t;
+}
+
+}  // namespace
+
+double LensScatter::Term::total(double theta_i_rad) const {
+  switch (kind) {
+    case TermKind::abg:
+    case TermKind::table: return lobe_disk(theta_i_rad);
+    case TermKind::roughness: {
+      const double c = std::cos(theta_i_rad);
+      return tis_normal * c * c;
+    }
+    case TermKind::particles: return tis_normal;
+  }
+  return 0.0;
+}
+
+LensScatter LensScatter::parse(std::string_view text, std::string_view context, double wavelength_m,
+                               const std::filesystem::path& base_dir) {
+  LensScatter s;
+  if (text == "none") return s;
+  if (!(wavelength_m > 0 && std::isfinite(wavelength_m)))
+    throw_input_error("{}: the wavelength must be positive (got {} nm)", context, wavelength_m * 1e9);
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t plus = text.find('+', begin);
+    const std::string_view piece = text.substr(begin, plus == std::string_view::npos ? std::string_view::npos : plus - begin);
+    if (piece.empty()) throw_input_error("{}: empty term in '{}' (terms are joined by '+')", context, text);
+    if (piece == "none") throw_input_error("{}: 'none' cannot be summed with other terms", context);
+    s.terms_.push_back(parse_term(piece, context, wavelength_m, base_dir));
+    if (plus == std::string_view::npos) break;
+    begin = plus + 1;
+  }
+  // Power: the terms' scatter and absorption together must leave a non-negative specular beam.
+  for (int i = 0; i < IncidenceTable::kNodes; ++i) {
+    const double theta = 0.5 * kPi * i / (IncidenceTable::kNodes - 1);
+    double out = 0.0;
+    for (const Term& t : s.terms_) out += t.total(theta) + t.absorbed;
+    if (out > 1.0)
+      throw_input_error("{}: '{}' scatters and absorbs {:.6g} > 1 of the light at incidence {:.3g}° "
+                        "(more than it receives)", context, text, out, rad_to_deg(theta));
+  }
+  s.description_ = std::string(text);
+  return s;
+}
+
+double LensScatter::tis(const Eigen::Vector3d& d_in) const {
+  const double th = incidence(d_in);
+  double sum = 0.0;
+  for (const Term& t : terms_) sum += t.total(th);
+  return sum;
+}
+
+double LensScatter::specular_transmittance(const Eigen::Vector3d& d_in) const {
+  if (terms_.empty()) return 1.0;
+  const double th = incidence(d_in);
+  double out = 0.0;
+  for (const Term& t : terms_) out += t.total(th) + t.absorbed;
+  return std::max(0.0, 1.0 - out);
+}
+
+double LensScatter::term_eval(std::size_t i, const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const {
+  if (!(d_in.z() < 0) || !(d_out.z() < 0)) return 0.0;
+  const Term& t = terms_[i];
+  const double th = incidence(d_in);
+  const double z = t.lobe_disk(th);
+  if (!(z > 0)) return 0.0;
+  const double r = (beta_of(d_out) - beta_of(d_in)).norm();
+  return t.total(th) * t.lobe.eval(r) / z;
+}
+
+double LensScatter::eval(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const {
+  double f = 0.0;
+  for (std::size_t i = 0; i < terms_.size(); ++i) f += term_eval(i, d_in, d_out);
+  return f;
+}
+
+double LensScatter::pdf(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const {
+  const double t = tis(d_in);
+  if (!(t > 0) || !(d_out.z() < 0)) return 0.0;
+  return eval(d_in, d_out) * (-d_out.z()) / t;
+}
+
+LensScatter::Sample LensScatter::sample(const Eigen::Vector3d& d_in, Rng& rng) const {
+  Sample s;
+  const double th = incidence(d_in);
+  const double total = tis(d_in);
+  if (!(total > 0)) return s;
+  double u = rng.uniform() * total;
+  std::size_t pick = terms_.size() - 1;
+  for (std::size_t i = 0; i < terms_.size(); ++i) {
+    const double ti = terms_[i].total(th);
+    if (u < ti) {
+      pick = i;
+      break;
+    }
+    u -= ti;
+  }
+  Eigen::Vector2d beta;
+  if (!terms_[pick].lobe.sample(beta_of(d_in), rng, beta)) return s;
+  s.direction = down_of(beta);
+  if (!(s.direction.z() < 0)) return s;
+  s.pdf_sr = pdf(d_in, s.direction);
+  s.valid = s.pdf_sr > 0;
+  return s;
+}
+
+LensScatter::Incoming LensScatter::sample_incoming(const Eigen::Vector3d& d_out, Rng& rng) const {
+  Incoming in;
+  const double th_out = incidence(d_out);
+  const double total = tis(d_out);
+  if (!(total > 0)) return in;
+  double u = rng.uniform() * total;
+  std::size_t pick = terms_.size() - 1;
+  for (std::size_t i = 0; i < terms_.size(); ++i) {
+    const double ti = terms_[i].total(th_out);
+    if (u < ti) {
+      pick = i;
+      break;
+    }
+    u -= ti;
+  }
+  const Term& t = terms_[pick];
+  Eigen::Vector2d beta;
+  if (!t.lobe.sample(beta_of(d_out), rng, beta)) return in;
+  in.d_in = down_of(beta);
+  if (!(in.d_in.z() < 0)) return in;
+  // Density of β_in: P_i h_i(r)/Z_i(θ_out), P_i = T_i(θ_out)/TIS(θ_out); f_i cos θi dω = f_i d²β.
+  const double th_in = incidence(in.d_in);
+  const double z_in = t.lobe_disk(th_in), z_out = t.lobe_disk(th_out);
+  if (!(z_in > 0) || !(z_out > 0)) return in;
+  const double p_i = t.total(th_out) / total;
+  in.weight = t.total(th_in) * z_out / (z_in * p_i);
+  in.term = pick;
+  in.valid = in.weight > 0;
+  return in;
+}
+
+}  // namespace stray::raytrace

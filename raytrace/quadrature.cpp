@@ -1,0 +1,42 @@
+#include "raytrace/quadrature.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace stray::raytrace {
+namespace {
+
+double simpson_step(const std::function<double(double)>& f, double a, double b, double fa, double fm,
+                    double fb, double whole, double tol, int depth) {
+  const double m = 0.5 * (a + b);
+  const double lm = 0.5 * (a + m), rm = 0.5 * (m + b);
+  const double flm = f(lm), frm = f(rm);
+  const double left = (m - a) / 6 * (fa + 4 * flm + fm);
+  const double right = (b - m) / 6 * (fm + 4 * frm + fb);
+  const double delta = left + right - whole;
+  if (depth <= 0 || std::abs(delta) <= 15 * tol) return left + right + delta / 15;
+  return simpson_step(f, a, m, fa, flm, fm, left, tol / 2, depth - 1) +
+         simpson_step(f, m, b, fm, frm, fb, right, tol / 2, depth - 1);
+}
+
+}  // namespace
+
+double integrate(const std::function<double(double)>& f, double a, double b, double rel_tol) {
+  if (!(b > a)) return 0.0;
+  const int panels = 16;
+  double coarse = 0.0;
+  for (int i = 0; i < panels; ++i) {
+    const double x0 = a + (b - a) * i / panels, x1 = a + (b - a) * (i + 1) / panels;
+    coarse += (x1 - x0) / 6 * (f(x0) + 4 * f(0.5 * (x0 + x1)) + f(x1));
+  }
+  const double tol = rel_tol * std::max(std::abs(coarse), 1e-300) / panels;
+  double sum = 0.0;
+  for (int i = 0; i < panels; ++i) {
+    const double x0 = a + (b - a) * i / panels, x1 = a + (b - a) * (i + 1) / panels;
+    const double f0 = f(x0), fm = f(0.5 * (x0 + x1)), f1 = f(x1);
+    sum += simpson_step(f, x0, x1, f0, fm, f1, (x1 - x0) / 6 * (f0 + 4 * fm + f1), tol, 40);
+  }
+  return sum;
+}
+
+}  // namespace stray::raytrace
