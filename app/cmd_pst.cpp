@@ -127,7 +127,7 @@ PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const cha
     job.lens = study::load_lens(o.lens.lens, lens_options(o.lens, given, {}), o.aperture_radius_mm * kMmToM);
     job.focal_length_mm = job.lens->lens.efl_m * kMToMm;
   } else {
-    refuse_lens_flags_without_lens(given);
+    refuse_lens_flags_without_lens(given, o.receiver == "focal" && given("--lens-scatter"));
   }
   const double f_m = job.focal_length_mm * kMmToM;
   const geometry::FocalMask rectangle = geometry::FocalMask::rectangle(
@@ -147,6 +147,8 @@ PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const cha
     mask = geometry::FocalMask::nslit(shape, f_m);
   }
   job.receiver = make_receiver(o.receiver, o.mask, true, mask, o.aperture_radius_mm, job.focal_length_mm, job.lens);
+  if (auto scatter = lens_scatter_option(o.lens, given, nullptr, 550e-9, {}, job.receiver.kind() == raytrace::Receiver::Kind::focal))
+    job.receiver = job.receiver.with_lens_scatter(scatter);
   job.field = o.receiver == "focal" ? mask : rectangle;
   job.field_focal_length_m = f_m;
   job.mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
@@ -187,7 +189,8 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   } else if (given("--lens")) {
     throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens.lens);
   } else if (!setup.lens || o.receiver != "focal") {
-    refuse_lens_flags_without_lens(given);
+    const bool scatter = o.receiver == "focal" && (given("--lens-scatter") || (setup.lens_scatter && !setup.lens_scatter->empty()));
+    refuse_lens_flags_without_lens(given, scatter);
   }
   if (given("--material")) {
     for (const auto& m : o.materials) job.rules.push_back(raytrace::parse_material_rule(m, "--material"));
@@ -208,6 +211,9 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
       mask_name == "nslit" ? geometry::FocalMask::nslit(study::scenario_slit_shape(scenario, width_rad), f_m) : rectangle;
   job.receiver = make_receiver(o.receiver, mask_name, given("--mask"), mask, job.aperture_radius_mm, job.focal_length_mm,
                                job.lens);
+  if (auto scatter = lens_scatter_option(o.lens, given, setup.lens_scatter, scenario.number("optics.wavelength_nm") * 1e-9,
+                                         scenario.file().parent_path(), job.receiver.kind() == raytrace::Receiver::Kind::focal))
+    job.receiver = job.receiver.with_lens_scatter(scatter);
   job.field = o.receiver == "focal" ? mask : rectangle;
   job.field_focal_length_m = f_m;
   return job;
@@ -236,6 +242,7 @@ nlohmann::json json_of(const raytrace::PstCurve& curve, const PstJob& job, const
   }
   if (job.lens) j["lens"] = study::traced_lens_json(*job.lens);
   if (job.receiver.kind() != raytrace::Receiver::Kind::exit) {
+    if (!job.lens) j["lens_scatter"] = study::lens_scatter_json(job.receiver.lens_scatter());
     j["focal_length_mm"] = job.focal_length_mm;
     j["mask"] = job.receiver.mask().describe();
     j["mask_area_mm2"] = job.receiver.mask().area_m2() * 1e6;

@@ -131,8 +131,9 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
       throw_input_error("--focal-length-mm: the traced lens (--lens {}) has its own EFL; drop the flag", o.lens.lens);
     lens = study::load_lens(o.lens.lens, lens_options(o.lens, o.given, {}), o.aperture_radius_mm * kMmToM);
   } else {
-    refuse_lens_flags_without_lens(o.given);
+    refuse_lens_flags_without_lens(o.given, o.given("--lens-scatter"));
   }
+  const auto lens_scatter = lens_scatter_option(o.lens, o.given, nullptr, 550e-9, {}, !lens);
   const double f_m = lens ? lens->lens.efl_m : o.focal_length_mm * kMmToM;
   const geometry::FocalMask mask = nslit_mask(o, f_m);
 
@@ -147,7 +148,8 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   if (lens) study::fit_lens_to_mask(*lens, mask, r_m);
   const study::TraceProblem traced =
       study::trace_problem(mesh, rules,
-                           lens ? study::lens_receiver(*lens, r_m, mask) : raytrace::Receiver::focal_plane(r_m, f_m, mask),
+                           lens ? study::lens_receiver(*lens, r_m, mask)
+                                : raytrace::Receiver::focal_plane(r_m, f_m, mask).with_lens_scatter(lens_scatter),
                            lens ? &*lens : nullptr);
   const raytrace::PstProblem& problem = traced.problem;
   raytrace::PstOptions options;

@@ -1,6 +1,7 @@
 #include "app/lens_options.h"
 
 #include <cmath>
+#include <string_view>
 
 #include "core/error.h"
 #include "core/units.h"
@@ -16,7 +17,14 @@ void add_lens_flags(CLI::App& cmd, LensFlags& f, const std::string& what) {
                         "instead of the ideal lens: exact refraction, Fresnel ghosts, its edges and barrel as parts "
                         "(lens_edge_K, lens_mount_K, stop, barrel; default material lambertian:0.05 unless a --material "
                         "rule matches them); the mask scales with its EFL");
-  cmd.add_option("--wavelength-nm", f.wavelength_nm, "--lens: wavelength of the traced lens, nm (glass indices and Fresnel)")
+  cmd.add_option("--lens-scatter", f.lens_scatter,
+                 what + " with the ideal lens: its lumped scatter in the exit-aperture plane (docs/model.md 5.3): none, "
+                        "abg:A,B,G (BSDF 1/sr in direction cosines), table:FILE.csv (columns delta_beta,bsdf_sr or "
+                        "angle_deg,bsdf_sr), roughness:SIGMA_NM[,SURFACES[,L[,S]]] (N-BK7 surfaces, scalar TIS), "
+                        "cl:LEVEL[,SURFACES] (IEST-STD-CC1246E particles), or a sum joined by '+'")
+      ->capture_default_str();
+  cmd.add_option("--wavelength-nm", f.wavelength_nm,
+                 "--lens or --lens-scatter: wavelength, nm (glass indices and Fresnel; roughness TIS and particle diffraction)")
       ->capture_default_str();
   cmd.add_option("--image-plane", f.image_plane,
                  "--lens: detector plane: file (the lens file's last thickness), paraxial, best-focus, or a distance "
@@ -55,11 +63,35 @@ bool lens_placement_given(const std::function<bool(const char*)>& given) {
   return false;
 }
 
-void refuse_lens_flags_without_lens(const std::function<bool(const char*)>& given) {
+void refuse_lens_flags_without_lens(const std::function<bool(const char*)>& given, bool lens_scatter) {
   for (const char* flag : kPlacementFlags)
-    if (given(flag))
+    if (given(flag) && !(lens_scatter && std::string_view(flag) == "--wavelength-nm"))
       throw_input_error("{}: applies to a traced lens only (give --lens FILE, or a scenario with optics.model = \"lens\")",
                         flag);
+}
+
+std::shared_ptr<const raytrace::LensScatter> lens_scatter_option(const LensFlags& o,
+                                                                const std::function<bool(const char*)>& given,
+                                                                std::shared_ptr<const raytrace::LensScatter> base,
+                                                                double wavelength_m, const std::filesystem::path& base_dir,
+                                                                bool focal_ideal) {
+  if (given("--wavelength-nm")) {
+    if (!(o.wavelength_nm >= 200 && o.wavelength_nm <= 20000))
+      throw_input_error("--wavelength-nm {}: outside 200 … 20000 nm", o.wavelength_nm);
+    wavelength_m = o.wavelength_nm * 1e-9;
+  }
+  if (given("--lens-scatter")) {
+    if (o.lens_scatter != "none" && !focal_ideal)
+      throw_input_error("--lens-scatter {}: lumps the scatter of the ideal lens; it needs --receiver focal without a "
+                        "traced lens (a prescription's own surface scatter is not modelled yet)", o.lens_scatter);
+    return std::make_shared<const raytrace::LensScatter>(
+        raytrace::LensScatter::parse(o.lens_scatter, "--lens-scatter", wavelength_m));
+  }
+  if (!focal_ideal || !base || base->empty()) return nullptr;
+  if (given("--wavelength-nm"))
+    return std::make_shared<const raytrace::LensScatter>(
+        raytrace::LensScatter::parse(base->description(), "optics.lens_scatter", wavelength_m, base_dir));
+  return base;
 }
 
 }  // namespace stray::app

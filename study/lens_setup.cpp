@@ -86,4 +86,19 @@ raytrace::Receiver lens_receiver(const LensSetup& lens, double exit_radius_m, co
   return raytrace::Receiver::traced_lens(exit_radius_m, lens.lens.efl_m, mask, lens.lens.geometry);
 }
 
+nlohmann::json lens_scatter_json(const raytrace::LensScatter* scatter) {
+  if (!scatter) return {{"model", "none"}, {"tis_normal", 0.0}, {"specular_transmittance_normal", 1.0},
+                        {"terms", nlohmann::json::array()}};
+  const Eigen::Vector3d normal(0, 0, -1);
+  nlohmann::json terms = nlohmann::json::array();
+  for (std::size_t i = 0; i < scatter->term_count(); ++i) {
+    const auto& t = scatter->term(i);
+    terms.push_back({{"term", t.description}, {"tis_normal", t.total(0.0)}, {"absorbed_normal", t.absorbed}});
+  }
+  return {{"model", scatter->description()},
+          {"tis_normal", scatter->tis(normal)},
+          {"specular_transmittance_normal", scatter->specular_transmittance(normal)},
+          {"terms", terms}};
+}
+
 }  // namespace stray::study

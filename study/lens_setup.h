@@ -54,6 +54,9 @@ FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& 
                                  const std::vector<raytrace::MaterialRule>& rules);
 
 // The placed lens as `stray pst --json` states it ({file, name, wavelength_nm, efl_mm, …}).
+// The ideal lens's lumped scatter (raytrace/lens_scatter.h) for JSON outputs: {"model", "tis_normal",
+// "specular_transmittance_normal", "terms": [{"term", "tis_normal", "absorbed_normal"}]}; model "none" when null.
+nlohmann::json lens_scatter_json(const raytrace::LensScatter* scatter);
 nlohmann::json traced_lens_json(const LensSetup& lens);
 
 // A traced problem on the baffle `mesh` with `rules` and `receiver`: through `lens`'s focal scene

@@ -101,10 +101,20 @@ void setup_optics(RunSetup& r) {
     const std::string file = s.path("optics.lens_file").lexically_normal().string();
     r.lens = at_key(s, "optics.lens_file", [&] { return load_lens(file, lens_options, r.aperture_radius_m); });
     r.focal_length_m = r.lens->lens.efl_m;  // the mask and the detector budget follow the real EFL
+    if (s.given("optics.lens_scatter") && s.string("optics.lens_scatter") != "none")
+      key_error(s, "optics.lens_scatter",
+                "lumps the scatter of the ideal lens (model = \"ideal\"); a traced prescription's surface scatter is "
+                "not modelled yet");
   } else {
-    for (const char* key : {"optics.lens_file", "optics.image_plane", "optics.detector_reflectance", "optics.lens_gap_mm",
-                            "optics.wavelength_nm"})
+    for (const char* key : {"optics.lens_file", "optics.image_plane", "optics.detector_reflectance", "optics.lens_gap_mm"})
       if (s.given(key)) key_error(s, key, "applies to model = \"lens\" only (optics.model is \"ideal\")");
+    const std::string model = s.string("optics.lens_scatter");
+    if (s.given("optics.wavelength_nm") && model == "none")
+      key_error(s, "optics.wavelength_nm", "applies to model = \"lens\" or to a lens_scatter model only");
+    r.lens_scatter = at_key(s, "optics.lens_scatter", [&] {
+      return std::make_shared<const raytrace::LensScatter>(raytrace::LensScatter::parse(
+          model, "optics.lens_scatter", s.number("optics.wavelength_nm") * 1e-9, s.file().parent_path()));
+    });
   }
   const double f = r.focal_length_m;
   if (s.string("focal_plane.mask") == "nslit") {
@@ -121,7 +131,7 @@ void setup_optics(RunSetup& r) {
   r.exit_receiver = raytrace::Receiver::exit_aperture(r.aperture_radius_m);
   if (r.lens) fit_lens_to_mask(*r.lens, r.focal_mask, r.aperture_radius_m);
   r.focal_receiver = r.lens ? lens_receiver(*r.lens, r.aperture_radius_m, r.focal_mask)
-                            : raytrace::Receiver::focal_plane(r.aperture_radius_m, f, r.focal_mask);
+                            : raytrace::Receiver::focal_plane(r.aperture_radius_m, f, r.focal_mask).with_lens_scatter(r.lens_scatter);
 }
 
 void setup_pst(RunSetup& r, std::uint64_t seed) {

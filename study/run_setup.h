@@ -39,6 +39,7 @@ struct RunSetup {
   // Optics and receivers (sensor frame, SI).
   double aperture_radius_m = 0.0, focal_length_m = 0.0;  // focal length: the ideal lens's, or the traced lens's EFL
   std::optional<LensSetup> lens;                         // optics.model = "lens"
+  std::shared_ptr<const raytrace::LensScatter> lens_scatter;  // optics.lens_scatter of the ideal lens (empty: none)
   geometry::FocalMask focal_mask = geometry::FocalMask::disk(1.0);
   raytrace::Receiver exit_receiver = raytrace::Receiver::exit_aperture(1.0);
   raytrace::Receiver focal_receiver = raytrace::Receiver::exit_aperture(1.0);  // traced when lens is set

@@ -156,7 +156,7 @@ TEST(LensCli, BadLensInputExitsTwoAndWritesNothing) {
   const std::string lens = kGauss.string();
   write(dir / "no_file.toml", "[optics]\nmodel = \"lens\"\n");
   write(dir / "two_f.toml", "[optics]\nmodel = \"lens\"\nfocal_length_mm = 50.0\nlens_file = \"" + lens + "\"\n");
-  write(dir / "ideal.toml", "[optics]\nwavelength_nm = 600.0\n");
+  write(dir / "ideal.toml", "[optics]\nlens_scatter = \"none\"\nwavelength_nm = 600.0\n");
   for (const auto& [file, key] : {std::pair{"no_file.toml", "optics.lens_file"}, std::pair{"two_f.toml", "optics.focal_length_mm"},
                                   std::pair{"ideal.toml", "optics.wavelength_nm"}}) {
     const CliRun r = run(dir, std::string("run ") + file + " --quick --out out_" + file);

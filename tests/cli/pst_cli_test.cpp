@@ -199,7 +199,8 @@ TEST(PstCli, ScenarioFocalNSlitWithOverridesAndPlot) {
                        " --receiver focal --method adjoint --rays 4000 --angles 0:30:10 --json --plot " +
                        (dir / "p.png").string());
   const CliRun b = run("pst --baffle " + mesh.string() + kTubeFlags +
-                       "--receiver focal --mask nslit --method adjoint --rays 4000 --angles 0:30:10 --json");
+                       "--receiver focal --mask nslit --method adjoint --rays 4000 --angles 0:30:10 --json "
+                       "--lens-scatter roughness:1,6+cl:300");  // the scenario default
   ASSERT_EQ(a.code, 0) << a.err;
   ASSERT_EQ(b.code, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out);

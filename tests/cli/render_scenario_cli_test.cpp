@@ -113,7 +113,8 @@ TEST(RenderScenarioCli, EarthMapIsCalibratedAndMatchesTraceEarthAndDirectClosedF
   raytrace::PstProblem problem;
   problem.scene = &scene;
   problem.materials = raytrace::assign_materials(setup.rules, scene.part_names());
-  problem.receiver = raytrace::Receiver::focal_plane(0.028, 0.1, geometry::FocalMask::rectangle(hx, hy));
+  problem.receiver = raytrace::Receiver::focal_plane(0.028, 0.1, geometry::FocalMask::rectangle(hx, hy))
+                         .with_lens_scatter(setup.lens_scatter);
   raytrace::PstOptions options = setup.pst_options;
   options.paths_per_angle = 40000;
   albedo::IntegrationOptions integration = setup.integration;
