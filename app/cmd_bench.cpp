@@ -12,7 +12,9 @@
 //  - lens: forward focal PST at 10°, 30° and 60° (paths/s, all threads) through the ideal lens
 //    (f = 100 mm) and through the traced 6-element Double Gauss of assets/lenses (its barrel, mounts
 //    and edges generated, materials lambertian:0.04), both with the 3° × 6° field rectangle as the
-//    mask; ratio = traced / ideal per angle and over the three (issue 14 asks ≥ 0.5).
+//    mask; ratio = traced / ideal per angle and over the three (issue 14 asks ≥ 0.5);
+//  - lens_scatter: the same through the ideal lens without and with the default scenario's lumped
+//    lens scatter (roughness:1,6+cl:300); slowdown_percent over the three angles (issue 15: ≤ 30 %).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -86,6 +88,44 @@ double best_of(int repeats, F&& f) {
 double fom(const raytrace::PstPoint& p, double seconds) {
   const double rel = p.pst.rel_error();
   return (rel > 0 && seconds > 0) ? 1.0 / (rel * rel * seconds) : 0.0;
+}
+
+// Forward focal paths/s through the ideal lens without and with the lumped lens scatter of the
+// default scenario (issue 15: the scatter may cost at most 30 %), per angle, with the 3° × 6° field
+// rectangle as the mask.
+nlohmann::json lens_scatter_bench(const raytrace::Scene& baffle_scene, double exit_radius_m, std::uint64_t paths,
+                                  std::uint64_t seed) {
+  const std::vector<raytrace::MaterialRule> rules = {raytrace::parse_material_rule("*=lambertian:0.04", "stray bench")};
+  const std::string model = "roughness:1,6+cl:300";
+  raytrace::PstOptions opt;
+  opt.seed = seed;
+  opt.paths_per_angle = paths;
+  auto rate = [&](const raytrace::PstProblem& problem, double angle_deg) {
+    const std::vector<raytrace::SourceDirection> dir = {{deg_to_rad(angle_deg), 0.0}};
+    const double t = best_of(2, [&] { raytrace::compute_pst(problem, dir, raytrace::PstMethod::forward, opt); });
+    return static_cast<double>(paths) / t;
+  };
+  const double f = 0.1;
+  const auto mask = geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0)));
+  const raytrace::Receiver plain = raytrace::Receiver::focal_plane(exit_radius_m, f, mask);
+  const auto scatter = std::make_shared<const raytrace::LensScatter>(raytrace::LensScatter::parse(model, "stray bench", 550e-9));
+  const raytrace::PstProblem ideal = study::pst_problem(baffle_scene, rules, plain);
+  const raytrace::PstProblem lumped = study::pst_problem(baffle_scene, rules, plain.with_lens_scatter(scatter));
+  nlohmann::json per_angle = nlohmann::json::object();
+  double t_ideal = 0, t_lumped = 0;
+  for (double a : {10.0, 30.0, 60.0}) {
+    const double ri = rate(ideal, a), rl = rate(lumped, a);
+    per_angle[fmt::format("{:g}", a)] = {{"ideal_paths_per_s", ri}, {"lens_scatter_paths_per_s", rl}, {"ratio", rl / ri}};
+    t_ideal += 1 / ri;
+    t_lumped += 1 / rl;
+  }
+  return {{"model", model},
+          {"paths_per_angle", paths},
+          {"by_angle", per_angle},
+          {"ideal_paths_per_s", 3 / t_ideal},
+          {"lens_scatter_paths_per_s", 3 / t_lumped},
+          {"ratio", t_ideal / t_lumped},
+          {"slowdown_percent", 100 * (t_lumped / t_ideal - 1)}};
 }
 
 // Forward focal paths/s through the ideal lens and through the traced Double Gauss, per angle.
@@ -279,6 +319,8 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
   }
   log_info("bench: forward focal paths/s, ideal lens vs the traced 6-element Double Gauss");
   j["lens"] = lens_bench(design, scene, count(200'000), global.seed);
+  log_info("bench: forward focal paths/s, ideal lens without and with its lumped lens scatter");
+  j["lens_scatter"] = lens_scatter_bench(scene, design.spec.exit_radius_m, count(400'000), global.seed);
   j["seconds"] = seconds_since(bench_start);
 
   if (o.json) {
@@ -314,6 +356,13 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
                v["traced_paths_per_s"].get<double>(), v["ratio"].get<double>());
   fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f}\n", j["lens"]["ideal_paths_per_s"].get<double>(),
              j["lens"]["traced_paths_per_s"].get<double>(), j["lens"]["ratio"].get<double>());
+  const auto& ls = j["lens_scatter"];
+  fmt::print("  focal forward paths/s: ideal lens without vs with lens scatter {}\n", ls["model"].get<std::string>());
+  for (const auto& [angle, v] : ls["by_angle"].items())
+    fmt::print("    {:>4}°  {:12.4g}  {:12.4g}  ratio {:.3f}\n", angle, v["ideal_paths_per_s"].get<double>(),
+               v["lens_scatter_paths_per_s"].get<double>(), v["ratio"].get<double>());
+  fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f} (slowdown {:.1f} %)\n", ls["ideal_paths_per_s"].get<double>(),
+             ls["lens_scatter_paths_per_s"].get<double>(), ls["ratio"].get<double>(), ls["slowdown_percent"].get<double>());
 }
 
 void add_bench_command(CLI::App& parent, const GlobalOptions& global) {

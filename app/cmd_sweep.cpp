@@ -65,7 +65,7 @@ void add_sweep_command(CLI::App& parent, const GlobalOptions& global) {
       "in DIR. --vary and --meshes are exclusive; give the SCENARIO before --meshes (it takes every following word).");
   auto o = std::make_shared<SweepOptions>();
   cmd->add_option("scenario", o->scenario, "Scenario file (default: the built-in default scenario)");
-  auto* vary = cmd->add_option("--vary", o->vary, "KEY=START:STOP:STEP over a baffle generator key, repeatable");
+  auto* vary = cmd->add_option("--vary", o->vary, "KEY=START:STOP:STEP over a baffle generator key, or an optics key: cl_level (the level of optics.lens_scatter's cl terms) or roughness_nm (the sigma of its roughness terms; both need --rank pst-focal or focal), repeatable");
   cmd->add_option("--meshes", o->meshes,
                   "Mesh files to compare (any format assimp reads), one variant each; a file that cannot be used exits 2")
       ->excludes(vary);

@@ -20,6 +20,10 @@
 namespace stray::raytrace {
 namespace {
 
+// Lumped lens scatter: BSDF sampling at a pupil crossing only when the specular direction lands
+// within this many direction cosines of the mask's bounding box (score_pupil below).
+constexpr double kBsdfReach = 0.05;
+
 }  // namespace
 
 // The exit and ideal-lens receivers: a path ends where it crosses the aperture disk.
@@ -50,27 +54,37 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
   // balance heuristic; each term's share goes to its own part. No ray: the ideal lens is behind.
   auto score_pupil = [&](double w, int order, const Eigen::Vector3d& d_in) {
     const double fl = receiver.focal_length_m(), area = receiver.mask().area_m2();
+    const LensScatter::Incident in = lens->incident(d_in);
+    if (!(in.tis > 0)) return;
     auto mask_pdf = [&](const Eigen::Vector3d& d) { const double cg = -d.z(); return fl * fl / (area * cg * cg * cg); };
-    auto split = [&](double value, const Eigen::Vector3d& d) {
-      const double total = lens->eval(d_in, d);
-      if (!(total > 0)) return;
-      for (std::size_t i = 0; i < lens->term_count(); ++i) {
-        const double fi = lens->term_eval(i, d_in, d);
-        if (fi > 0) add(value * fi / total, order, c.problem.lens_scatter_part(i), d, Mechanism::optics_scatter);
-      }
+    std::array<double, LensScatter::kMaxTerms> per_term{};
+    auto split = [&](double value, double total, const Eigen::Vector3d& d) {
+      for (std::size_t i = 0; i < lens->term_count(); ++i)
+        if (per_term[i] > 0) add(value * per_term[i] / total, order, c.problem.lens_scatter_part(i), d, Mechanism::optics_scatter);
     };
+    // BSDF sampling only where the lobe's core can fall on the mask: the specular direction within
+    // kBsdfReach (in direction cosines) of the mask's bounding box. A rule on d_in alone, so the
+    // estimate stays unbiased; elsewhere the BSDF is smooth over the mask and NEE alone does well.
+    const Eigen::Vector2d spec = receiver.landing_point_m(d_in);
+    const auto box = receiver.mask().bounds_m();  // xmin, ymin, xmax, ymax on the focal plane
+    const double reach = kBsdfReach * fl;
+    const bool sample_bsdf = d_in.z() < 0 && spec.x() > box[0] - reach && spec.x() < box[2] + reach &&
+                             spec.y() > box[1] - reach && spec.y() < box[3] + reach;
     const Eigen::Vector2d m = receiver.mask().sample_uniform(rng.uniform(), rng.uniform());
     const Eigen::Vector3d d = Eigen::Vector3d(m.x(), m.y(), -fl).normalized();
-    const double bsdf = lens->eval(d_in, d);
+    const double bsdf = lens->eval(in, d, per_term.data());
     if (bsdf > 0) {
-      const double p_m = mask_pdf(d), p_b = lens->pdf(d_in, d);
-      split(w * bsdf * (-d.z()) / (p_m + p_b), d);  // w·f·cos γ/p_m · p_m/(p_m + p_b)
+      const double p_m = mask_pdf(d), p_b = sample_bsdf ? bsdf * (-d.z()) / in.tis : 0.0;
+      split(w * bsdf * (-d.z()) / (p_m + p_b), bsdf, d);  // w·f·cos γ/p_m · p_m/(p_m + p_b)
     }
-    const LensScatter::Sample s = lens->sample(d_in, rng);
+    if (!sample_bsdf) return;
+    const LensScatter::Sample s = lens->sample(in, rng);
     if (s.valid) {
       const Eigen::Vector2d landing = receiver.landing_point_m(s.direction);
-      if (receiver.mask().transmits(landing.x(), landing.y()))
-        split(w * lens->tis(d_in) * s.pdf_sr / (s.pdf_sr + mask_pdf(s.direction)), s.direction);
+      if (receiver.mask().transmits(landing.x(), landing.y())) {
+        const double f = lens->eval(in, s.direction, per_term.data());
+        split(w * in.tis * s.pdf_sr / (s.pdf_sr + mask_pdf(s.direction)), f, s.direction);
+      }
     }
   };
 

@@ -172,6 +172,8 @@ LensScatter LensScatter::parse(std::string_view text, std::string_view context, 
     if (plus == std::string_view::npos) break;
     begin = plus + 1;
   }
+  if (s.terms_.size() > kMaxTerms)
+    throw_input_error("{}: '{}' has {} terms (at most {})", context, text, s.terms_.size(), kMaxTerms);
   // Power: the terms' scatter and absorption together must leave a non-negative specular beam.
   for (int i = 0; i < IncidenceTable::kNodes; ++i) {
     const double theta = 0.5 * kPi * i / (IncidenceTable::kNodes - 1);
@@ -222,28 +224,59 @@ double LensScatter::pdf(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_ou
   return eval(d_in, d_out) * (-d_out.z()) / t;
 }
 
-LensScatter::Sample LensScatter::sample(const Eigen::Vector3d& d_in, Rng& rng) const {
+LensScatter::Incident LensScatter::incident(const Eigen::Vector3d& d_in) const {
+  Incident in;
+  in.beta = beta_of(d_in);
+  in.theta_rad = incidence(d_in);
+  for (std::size_t i = 0; i < terms_.size(); ++i) {
+    const Term& t = terms_[i];
+    const double z = t.lobe_disk(in.theta_rad);
+    in.total[i] = t.total(in.theta_rad);
+    in.scale[i] = z > 0 ? in.total[i] / z : 0.0;
+    in.tis += in.total[i];
+  }
+  return in;
+}
+
+double LensScatter::eval(const Incident& in, const Eigen::Vector3d& d_out, double* per_term) const {
+  if (!(d_out.z() < 0)) {
+    if (per_term) std::fill(per_term, per_term + terms_.size(), 0.0);
+    return 0.0;
+  }
+  const double r = (beta_of(d_out) - in.beta).norm();
+  double f = 0.0;
+  for (std::size_t i = 0; i < terms_.size(); ++i) {
+    const double fi = in.scale[i] > 0 ? in.scale[i] * terms_[i].lobe.eval(r) : 0.0;
+    if (per_term) per_term[i] = fi;
+    f += fi;
+  }
+  return f;
+}
+
+LensScatter::Sample LensScatter::sample(const Incident& in, Rng& rng) const {
   Sample s;
-  const double th = incidence(d_in);
-  const double total = tis(d_in);
-  if (!(total > 0)) return s;
-  double u = rng.uniform() * total;
+  if (!(in.tis > 0)) return s;
+  double u = rng.uniform() * in.tis;
   std::size_t pick = terms_.size() - 1;
   for (std::size_t i = 0; i < terms_.size(); ++i) {
-    const double ti = terms_[i].total(th);
-    if (u < ti) {
+    if (u < in.total[i]) {
       pick = i;
       break;
     }
-    u -= ti;
+    u -= in.total[i];
   }
   Eigen::Vector2d beta;
-  if (!terms_[pick].lobe.sample(beta_of(d_in), rng, beta)) return s;
+  if (!terms_[pick].lobe.sample(in.beta, rng, beta)) return s;
   s.direction = down_of(beta);
   if (!(s.direction.z() < 0)) return s;
-  s.pdf_sr = pdf(d_in, s.direction);
+  s.pdf_sr = eval(in, s.direction) * (-s.direction.z()) / in.tis;
   s.valid = s.pdf_sr > 0;
   return s;
+}
+
+LensScatter::Sample LensScatter::sample(const Eigen::Vector3d& d_in, Rng& rng) const {
+  if (!(d_in.z() < 0)) return {};
+  return sample(incident(d_in), rng);
 }
 
 LensScatter::Incoming LensScatter::sample_incoming(const Eigen::Vector3d& d_out, Rng& rng) const {

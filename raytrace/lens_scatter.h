@@ -22,6 +22,7 @@
 //
 // Directions are the light's own, in the sensor frame, travelling down (d_z < 0); θi the angle to
 // the axis; β = (d_x, d_y), unchanged by the thin surface for the specular beam.
+#include <array>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -50,6 +51,27 @@ class LensScatter {
     double total(double theta_i_rad) const;  // T_i(θi)
   };
 
+  static constexpr std::size_t kMaxTerms = 8;
+  struct Sample {
+    Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+    double pdf_sr = 0.0;
+    bool valid = false;
+  };
+
+  // An incoming direction's own quantities (θi, β0, each term's T_i/Z_i, the TIS), computed once
+  // for the several evaluations and samples of one pupil crossing.
+  struct Incident {
+    Eigen::Vector2d beta = Eigen::Vector2d::Zero();
+    double theta_rad = 0.0;
+    double tis = 0.0;
+    std::array<double, kMaxTerms> scale{};  // T_i(θi)/Z_i(θi)
+    std::array<double, kMaxTerms> total{};  // T_i(θi)
+  };
+  Incident incident(const Eigen::Vector3d& d_in) const;
+  // f(d_in → d_out), with each term's share in per_term[i] when given.
+  double eval(const Incident& in, const Eigen::Vector3d& d_out, double* per_term = nullptr) const;
+  Sample sample(const Incident& in, Rng& rng) const;
+
   LensScatter() = default;  // none
   // Parse MODEL (see above). `context` names the flag or key in errors; table files are relative
   // to base_dir; the wavelength sets the roughness TIS and the particle diffraction.
@@ -68,11 +90,6 @@ class LensScatter {
   // Solid-angle density of sample(): eval·cos θ_out / TIS(θi).
   double pdf(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const;
 
-  struct Sample {
-    Eigen::Vector3d direction = Eigen::Vector3d::Zero();
-    double pdf_sr = 0.0;
-    bool valid = false;
-  };
   // A scattered direction with density pdf(d_in, ·): a term by T_i/TIS, then its lobe.
   Sample sample(const Eigen::Vector3d& d_in, Rng& rng) const;
 

@@ -41,6 +41,8 @@ RadialLobe RadialLobe::from_points(std::vector<double> r, std::vector<double> h)
   for (std::size_t k = 0; k + 1 < m; ++k)
     lobe.power_[k] = std::log(lobe.h_[k + 1] / lobe.h_[k]) / std::log(lobe.r_[k + 1] / lobe.r_[k]);
   lobe.power_[m - 1] = m >= 2 ? lobe.power_[m - 2] : 0.0;
+  lobe.log_r_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) lobe.log_r_[k] = std::log(lobe.r_[k]);
   lobe.cumulative_.assign(m, 0.0);
   lobe.cumulative_[0] = 0.5 * lobe.h_[0] * lobe.r_[0] * lobe.r_[0];
   for (std::size_t k = 1; k < m; ++k)
@@ -56,7 +58,23 @@ RadialLobe RadialLobe::from_function(const std::function<double(double)>& h, dou
     r[static_cast<std::size_t>(i)] = i == n - 1 ? kMaxR : r_min * std::pow(kMaxR / r_min, static_cast<double>(i) / (n - 1));
     v[static_cast<std::size_t>(i)] = h(r[static_cast<std::size_t>(i)]);
   }
-  return from_points(std::move(r), std::move(v));
+  RadialLobe lobe = from_points(std::move(r), std::move(v));
+  lobe.log_uniform_ = true;
+  lobe.inv_log_step_ = (n - 1) / std::log(kMaxR / r_min);
+  return lobe;
+}
+
+std::size_t RadialLobe::segment(double r, double log_r) const {
+  const std::size_t last = r_.size() - 1;
+  if (log_uniform_) {
+    const double x = (log_r - log_r_[0]) * inv_log_step_;
+    std::size_t k = x >= static_cast<double>(last) ? last : static_cast<std::size_t>(std::max(0.0, x));
+    // Rounding can put r a hair on the other side of a knot: step to the right segment.
+    while (k > 0 && r < r_[k]) --k;
+    while (k < last && r >= r_[k + 1]) ++k;
+    return k;
+  }
+  return std::min<std::size_t>(static_cast<std::size_t>(std::upper_bound(r_.begin(), r_.end(), r) - r_.begin()) - 1, last);
 }
 
 double RadialLobe::segment_integral(std::size_t k, double a, double b) const {
@@ -69,16 +87,15 @@ double RadialLobe::segment_integral(std::size_t k, double a, double b) const {
 
 double RadialLobe::eval(double r) const {
   if (r <= r_[0]) return h_[0];
-  const std::size_t k = std::min<std::size_t>(
-      static_cast<std::size_t>(std::upper_bound(r_.begin(), r_.end(), r) - r_.begin()) - 1, r_.size() - 1);
-  return h_[k] * std::pow(r / r_[k], power_[k]);
+  const double lr = std::log(r);
+  const std::size_t k = segment(r, lr);
+  return h_[k] * std::exp(power_[k] * (lr - log_r_[k]));
 }
 
 double RadialLobe::radial_integral(double r) const {
   if (r <= 0) return 0.0;
   if (r <= r_[0]) return 0.5 * h_[0] * r * r;
-  const std::size_t k = std::min<std::size_t>(
-      static_cast<std::size_t>(std::upper_bound(r_.begin(), r_.end(), r) - r_.begin()) - 1, r_.size() - 1);
+  const std::size_t k = segment(r, std::log(r));
   return cumulative_[k] + segment_integral(k, r_[k], r);
 }
 

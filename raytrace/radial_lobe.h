@@ -43,7 +43,12 @@ class RadialLobe {
 
  private:
   double segment_integral(std::size_t k, double a, double b) const;  // ∫_a^b of piece k (h ρ dρ)
+  std::size_t segment(double r, double log_r) const;  // k with r_k ≤ r < r_{k+1} (r > r_0)
   std::vector<double> r_, h_, power_, cumulative_;  // cumulative_[k] = C(r_k)
+  std::vector<double> log_r_;
+  // Knots equally spaced in ln r (from_function): the segment by arithmetic, not by search.
+  bool log_uniform_ = false;
+  double inv_log_step_ = 0.0;
 };
 
 }  // namespace stray::raytrace

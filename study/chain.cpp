@@ -203,6 +203,8 @@ ChainResult run_chain(const RunSetup& s, const std::function<void(int, int, cons
       r.worst_orbit_exit_albedo_w_m2 = o.exit_max_w_m2;
     }
   }
+  r.worst_focal = worst_focal_breakdown(s, r);
+  r.cleanliness = cleanliness_limit(s, r);
   lap("detection");
   return r;
 }

@@ -13,6 +13,7 @@
 #include "albedo/pst_table.h"
 #include "raytrace/pst_problem.h"
 #include "raytrace/scene.h"
+#include "study/focal_budget.h"
 #include "study/run_setup.h"
 
 namespace stray::study {
@@ -68,6 +69,8 @@ struct ChainResult {
   bool detected_everywhere = false;
   double min_margin = 0;
   std::string min_margin_where;
+  FocalBreakdown worst_focal;    // the worst albedo case's focal stray light by mechanism
+  CleanlinessLimit cleanliness;  // the particle level at which the design star is first missed
   std::vector<StageTime> timings;
 };
 

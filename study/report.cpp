@@ -8,6 +8,8 @@
 
 #include "core/output_file.h"
 #include "core/units.h"
+#include "study/focal_budget.h"
+#include "study/lens_setup.h"
 #include "study/lens_summary.h"
 #include "study/pst_output.h"
 #include "study/report_document.h"
@@ -33,6 +35,29 @@ std::string png_bytes(const cv::Mat& image) {
   std::vector<unsigned char> buf;
   cv::imencode(".png", image, buf);
   return std::string(buf.begin(), buf.end());
+}
+
+std::string focal_breakdown_text(const FocalBreakdown& b) {
+  std::vector<std::string> terms;
+  for (const auto& [name, v] : b.lens_terms_w_m2) terms.push_back(fmt::format("{} {}", name, g3(v)));
+  const auto& m = b.by_mechanism_w_m2;
+  return fmt::format("{} W/m²: lens scatter of direct and baffle light {}{}, baffle light alone {}, ghosts {}, direct {}",
+                     pm(b.total_w_m2, b.total_err_w_m2), g3(m[2]),
+                     terms.empty() ? "" : fmt::format(" ({})", fmt::join(terms, ", ")), g3(m[1]), g3(m[3]), g3(m[0]));
+}
+
+std::string cleanliness_text(const CleanlinessLimit& c) {
+  if (!c.computed) return fmt::format("not computed: {}", c.reason);
+  std::vector<std::string> now;
+  for (double l : c.levels_now) now.push_back(fmt::format("{:g}", l));
+  const std::string scenario = fmt::format("the scenario's level: {}", fmt::join(now, ", "));
+  if (c.fails_at_every_level)
+    return fmt::format("missed already at level 1 (at {}): the stray light without particles is too much; {}", c.where, scenario);
+  if (!c.failing_level)
+    return fmt::format("detected up to level 1000, the standard's top level (smallest margin there {}); {}",
+                       g3(c.margin_at_limit), scenario);
+  return fmt::format("level {:.0f} (first missed at {}; bisection over the traced light, {} evaluations); {}",
+                     *c.failing_level, c.where, c.evaluations, scenario);
 }
 
 Document build_document(const RunSetup& s, const ChainResult& r, const std::vector<RunFigure>& figures,
@@ -64,6 +89,11 @@ Document build_document(const RunSetup& s, const ChainResult& r, const std::vect
                fmt::format("{} ({} of {} albedo cases, {} of {} orbit samples)", yes_no(r.detected_everywhere), det_cases,
                            r.cases.size(), det_orbit, r.orbit_verdicts.size())});
   t.push_back({"Smallest detection margin (S/N / threshold)", fmt::format("{} at {}", g3(r.min_margin), r.min_margin_where)});
+  if (r.worst_focal.available)
+    t.push_back({fmt::format("Worst focal stray irradiance (albedo + Sun, albedo case {}), by mechanism", r.worst_focal.where),
+                 focal_breakdown_text(r.worst_focal)});
+  t.push_back({fmt::format("Cleanliness level (IEST-STD-CC1246E) at which the design star ({}) is first missed", star),
+               cleanliness_text(r.cleanliness)});
   d.table(t);
   d.paragraph(fmt::format(
       "Conventions: exit and focal irradiance = Σ over (θ, ψ) bins of E_n · PST (E_n the normal irradiance, no cos θ_a; "
@@ -83,6 +113,16 @@ Document build_document(const RunSetup& s, const ChainResult& r, const std::vect
                          r.pst_exit.paths_per_angle, s.angles_deg.size(), s.angles_deg.front(), s.angles_deg.back(),
                          s.pst_options.max_order)};
   if (s.lens) optics_lines.push_back(lens_summary_text(summarize_lens(*s.lens, s.focal_mask)));
+  if (!s.lens) {
+    const raytrace::LensScatter* ls = s.lens_scatter && !s.lens_scatter->empty() ? s.lens_scatter.get() : nullptr;
+    const Eigen::Vector3d normal(0, 0, -1);
+    optics_lines.push_back(
+        ls ? fmt::format("lens scatter (lumped in the aperture plane, docs/model.md §5.3): `{}`, TIS at normal incidence {} "
+                         "(specular transmittance {:.6f})",
+                         ls->description(), g3(ls->tis(normal)), ls->specular_transmittance(normal))
+           : std::string("lens scatter: none (optics.lens_scatter = \"none\": no stray light reaches the detector through "
+                         "the ideal lens unless the baffle is seen in the field)"));
+  }
   d.bullets(optics_lines);
 
   d.heading("PST curve (selected angles; every angle in pst_exit.csv and pst_focal.csv)");
@@ -99,10 +139,12 @@ Document build_document(const RunSetup& s, const ChainResult& r, const std::vect
   d.table(p);
   std::size_t focal_scattered = 0;
   for (const auto& f : r.pst_focal.points) focal_scattered += f.scattered.mean > 0;
-  if (s.lens) {
-    d.heading("Focal PST through the traced lens, by mechanism (docs/cli.md by_mechanism)");
+  const bool lumped = !s.lens && s.lens_scatter && !s.lens_scatter->empty();
+  if (s.lens || lumped) {
+    d.heading(s.lens ? "Focal PST through the traced lens, by mechanism (docs/cli.md by_mechanism)"
+                     : "Focal PST through the ideal lens with its lumped scatter, by mechanism (docs/cli.md by_mechanism)");
     std::vector<std::vector<std::string>> m = {
-        {"θ [°]", "PST focal", "direct", "baffle light", "lens-part scatter", "ghosts", "largest part"}};
+        {"θ [°]", "PST focal", "direct", "baffle light", s.lens ? "lens-part scatter" : "lens scatter", "ghosts", "largest part"}};
     for (std::size_t i = 0; i < n; i += stride) {
       const auto& f = r.pst_focal.points[i];
       std::string top = "–";
@@ -113,9 +155,14 @@ Document build_document(const RunSetup& s, const ChainResult& r, const std::vect
                    g3(f.by_mechanism[1]), g3(f.by_mechanism[2]), g3(f.by_mechanism[3]), top});
     }
     d.table(m);
-    d.paragraph("direct: no event but refraction; baffle light: scattered on baffle parts only; lens-part scatter: at "
-                "least one scatter on the lens's edges, mounts, stop or barrel; ghosts: at least one Fresnel, total "
-                "internal or detector reflection and no lens-part scatter. The columns sum to the PST.");
+    if (s.lens)
+      d.paragraph("direct: no event but refraction; baffle light: scattered on baffle parts only; lens-part scatter: at "
+                  "least one scatter on the lens's edges, mounts, stop or barrel; ghosts: at least one Fresnel, total "
+                  "internal or detector reflection and no lens-part scatter. The columns sum to the PST.");
+    else
+      d.paragraph("direct: the specular beam through the ideal lens; baffle light: scattered on baffle parts only, "
+                  "seen in the field; lens scatter: scattered into the field by the lumped lens scatter (the Sun's direct "
+                  "light and baffle light alike; its terms are the lens_scatter:TERM parts); the columns sum to the PST.");
   } else if (focal_scattered == 0)
     d.paragraph(fmt::format(
         "The focal-plane PST has no scattered part at any of the {} angles ({} paths): traced back through the ideal "
@@ -288,6 +335,30 @@ json summary_json(const RunSetup& s, const ChainResult& r, const RunMeta& meta) 
           {"pst_exit", pst_json(r.pst_exit)},
           {"pst_focal", pst_json(r.pst_focal)}};
   if (s.lens) out["lens"] = lens_summary_json(summarize_lens(*s.lens, s.focal_mask));
+  else out["lens_scatter"] = lens_scatter_json(s.lens_scatter && !s.lens_scatter->empty() ? s.lens_scatter.get() : nullptr);
+  if (r.worst_focal.available) {
+    json mech = json::object(), terms = json::object();
+    for (std::size_t m = 0; m < raytrace::kMechanismNames.size(); ++m)
+      mech[raytrace::kMechanismNames[m]] = r.worst_focal.by_mechanism_w_m2[m];
+    for (const auto& [name, v] : r.worst_focal.lens_terms_w_m2) terms[name] = v;
+    out["headline"]["worst_focal"] = {{"where", r.worst_focal.where},
+                                      {"focal_irradiance_w_m2", r.worst_focal.total_w_m2},
+                                      {"focal_irradiance_err_w_m2", r.worst_focal.total_err_w_m2},
+                                      {"by_mechanism_w_m2", mech},
+                                      {"by_lens_scatter_term_w_m2", terms}};
+  }
+  const CleanlinessLimit& c = r.cleanliness;
+  json cl = {{"computed", c.computed}};
+  if (!c.computed) cl["reason"] = c.reason;
+  else {
+    cl["levels_now"] = c.levels_now;
+    cl["failing_level"] = c.failing_level ? json(*c.failing_level) : json(nullptr);
+    cl["fails_at_every_level"] = c.fails_at_every_level;
+    cl["where"] = c.where;
+    cl["margin_below_limit"] = c.margin_at_limit;
+    cl["evaluations"] = c.evaluations;
+  }
+  out["headline"]["cleanliness_limit"] = cl;
   return out;
 }
 

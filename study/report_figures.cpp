@@ -34,18 +34,21 @@ plot::PstPlotCurve preset_curve(const raytrace::PstCurve& c, double psi_deg, con
 RunFigure pst_plot(const RunSetup& s, const ChainResult& r) {
   plot::PstPlot plot;
   const double psi = s.azimuths_deg.front();
-  plot.title = fmt::format("PST of the baffle ({}, {} paths, psi = {} deg)", r.pst_exit.method, r.pst_exit.paths_per_angle, psi);
+  plot.title = fmt::format("PST of the baffle (exit) and the system (focal) ({}, {} paths, psi = {} deg)", r.pst_exit.method, r.pst_exit.paths_per_angle, psi);
   plot.curves.push_back(preset_curve(r.pst_exit, psi, "exit aperture (baffle PST)", false, plot::LineStyle::solid,
                                      plot::Marker::circle));
   plot.curves.push_back(preset_curve(r.pst_exit, psi, "exit, scattered only", true, plot::LineStyle::dashed,
                                      plot::Marker::none));
   plot.curves.push_back(preset_curve(r.pst_focal, psi, "focal plane (system PST)", false, plot::LineStyle::solid,
                                      plot::Marker::square));
-  if (s.lens) {
-    // Through the traced lens: the focal PST's mechanisms (docs/cli.md by_mechanism), no error bars.
-    const std::pair<raytrace::Mechanism, const char*> shown[] = {{raytrace::Mechanism::baffle, "focal: baffle light"},
-                                                                 {raytrace::Mechanism::optics_scatter, "focal: lens-part scatter"},
-                                                                 {raytrace::Mechanism::ghost, "focal: ghosts"}};
+  const bool lumped = !s.lens && s.lens_scatter && !s.lens_scatter->empty();
+  if (s.lens || lumped) {
+    // The focal PST's mechanisms (docs/cli.md by_mechanism), no error bars: through the traced lens,
+    // or the ideal lens with its lumped scatter (no ghosts there).
+    std::vector<std::pair<raytrace::Mechanism, const char*>> shown = {
+        {raytrace::Mechanism::baffle, "focal: baffle light"},
+        {raytrace::Mechanism::optics_scatter, s.lens ? "focal: lens-part scatter" : "focal: lens scatter"}};
+    if (s.lens) shown.push_back({raytrace::Mechanism::ghost, "focal: ghosts"});
     for (const auto& [mechanism, label] : shown) {
       plot::PstPlotCurve c;
       c.label = label;

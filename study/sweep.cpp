@@ -55,6 +55,44 @@ std::string figure_text(const SweepResult& r, const SweepVariant& v) {
   return fmt::format("{:.4g}", v.figure);
 }
 
+// The optics keys --vary takes besides the generator keys: the parameter of every term of that
+// kind in optics.lens_scatter (the term appended when the model has none).
+struct OpticsAxis {
+  const char* key;
+  const char* term;
+};
+constexpr OpticsAxis kOpticsAxes[] = {{"cl_level", "cl"}, {"roughness_nm", "roughness"}};
+
+const OpticsAxis* optics_axis(const std::string& key) {
+  for (const auto& a : kOpticsAxes)
+    if (key == a.key) return &a;
+  return nullptr;
+}
+
+// `model` with the first parameter of each `term` set to `value`: "roughness:1,6+cl:300" with
+// (cl, 500) gives "roughness:1,6+cl:500".
+std::string with_term_parameter(const std::string& model, const std::string& term, double value) {
+  std::vector<std::string> pieces;
+  bool found = false;
+  if (model != "none") {
+    std::size_t begin = 0;
+    while (true) {
+      const std::size_t plus = model.find('+', begin);
+      std::string piece = model.substr(begin, plus == std::string::npos ? std::string::npos : plus - begin);
+      if (piece.rfind(term + ":", 0) == 0) {
+        const std::size_t comma = piece.find(',');
+        piece = fmt::format("{}:{}{}", term, value, comma == std::string::npos ? "" : piece.substr(comma));
+        found = true;
+      }
+      pieces.push_back(piece);
+      if (plus == std::string::npos) break;
+      begin = plus + 1;
+    }
+  }
+  if (!found) pieces.push_back(fmt::format("{}:{}", term, value));
+  return fmt::format("{}", fmt::join(pieces, "+"));
+}
+
 }  // namespace
 
 SweepResult run_sweep(const SweepRequest& q) {
@@ -65,18 +103,29 @@ SweepResult run_sweep(const SweepRequest& q) {
   if (by_mesh && !q.vary.empty()) throw_input_error("--vary and --meshes are exclusive: vary generator keys or list mesh files");
   if (!by_mesh && q.vary.empty())
     throw_input_error("sweep: give --vary KEY=START:STOP:STEP (generator keys) or --meshes FILE [FILE ...]");
-  if (!by_mesh && base.has("baffle.mesh"))
-    throw_input_error("sweep: the scenario gives baffle.mesh; --vary regenerates the baffle (use --meshes FILE... to compare meshes)");
   std::vector<SweepAxis>& axes = r.axes;
+  bool baffle_axis = false;
   for (const auto& v : q.vary) {
     const auto eq = v.find('=');
     if (eq == std::string::npos || eq == 0) throw_input_error("--vary '{}': expected KEY=START:STOP:STEP", v);
     SweepAxis a{v.substr(0, eq), parse_range(v.substr(eq + 1), "--vary " + v.substr(0, eq), 1000)};
     const auto& keys = geometry::baffle_keys();
-    if (std::none_of(keys.begin(), keys.end(), [&](const auto& k) { return k.name == a.key; }))
-      throw_input_error("--vary {}: not a baffle generator key (see stray baffle generate --help)", a.key);
+    if (optics_axis(a.key)) {
+      if (q.rank_by != "pst-focal" && q.rank_by != "focal")
+        throw_input_error("--vary {}: an optics key changes only the focal figures; rank by pst-focal or focal (--rank)",
+                          a.key);
+      if (base.string("optics.model") == "lens")
+        throw_input_error("--vary {}: varies the ideal lens's optics.lens_scatter; the scenario traces a lens", a.key);
+    } else if (std::none_of(keys.begin(), keys.end(), [&](const auto& k) { return k.name == a.key; })) {
+      throw_input_error("--vary {}: not a baffle generator key (see stray baffle generate --help) nor an optics key "
+                        "(cl_level, roughness_nm: the parameter of optics.lens_scatter's cl or roughness terms)", a.key);
+    } else {
+      baffle_axis = true;
+    }
     axes.push_back(std::move(a));
   }
+  if (!by_mesh && baffle_axis && base.has("baffle.mesh"))
+    throw_input_error("sweep: the scenario gives baffle.mesh; --vary regenerates the baffle (use --meshes FILE... to compare meshes)");
   std::size_t combos = by_mesh ? q.meshes.size() : 1;
   for (const auto& a : axes) combos *= a.values.size();
   if (combos > 500) throw_input_error("{}: {} variants (at most 500)", by_mesh ? "--meshes" : "--vary", combos);
@@ -128,13 +177,16 @@ SweepResult run_sweep(const SweepRequest& q) {
       std::size_t rest = i;
       Scenario s = base;
       auto table = s.table("baffle.set");
+      std::string lens_scatter = s.string("optics.lens_scatter");
       for (auto it = axes.rbegin(); it != axes.rend(); ++it) {
         const double x = it->values[rest % it->values.size()];
         rest /= it->values.size();
         v.values.insert(v.values.begin(), x);
-        table[it->key] = fmt::format("{}", x);
+        if (const OpticsAxis* o = optics_axis(it->key)) lens_scatter = with_term_parameter(lens_scatter, o->term, x);
+        else table[it->key] = fmt::format("{}", x);
       }
       s.set("baffle.set", toml_table(table));
+      if (lens_scatter != s.string("optics.lens_scatter")) s.set("optics.lens_scatter", json(lens_scatter).dump());
       std::vector<std::string> label;
       for (std::size_t k = 0; k < axes.size(); ++k) label.push_back(fmt::format("{}={}", axes[k].key, v.values[k]));
       log_info("sweep: [{}/{}] {}", i + 1, combos, fmt::join(label, " "));
