@@ -3,7 +3,9 @@
 // screen, issue 15):
 //  - worst_focal_breakdown: the albedo case with the most focal stray irradiance (albedo + Sun),
 //    split by mechanism (direct, baffle light, optics scatter, ghosts: docs/cli.md by_mechanism)
-//    and by lumped lens-scatter term, each through the same convolution as the total;
+//    and by lumped lens-scatter term, each through the same convolution as the total (the PST
+//    table interpolates log-linearly between samples, so the parts add up to the total only to
+//    the interpolation's curvature, ~0.1 % on the default 1° grid);
 //  - cleanliness_limit: the lowest IEST-STD-CC1246E level at which the design star stops being
 //    detected in some albedo case or orbit sample. The traced light is reused: a cl term's share
 //    of the focal PST scales exactly with the covered fraction (the size distribution's shape does

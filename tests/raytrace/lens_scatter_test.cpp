@@ -217,3 +217,40 @@ TEST(LensScatter, TubeInFrontOfTheScatteringPupil) {
 
 }  // namespace
 }  // namespace stray::raytrace
+
+namespace stray::raytrace {
+namespace {
+
+// docs/model.md §5.4 reuses the traced light at another cleanliness level: a cl term's share must
+// scale exactly with the covered fraction, path by path (same seed), in both estimators, on a
+// Lambertian tube (light reaching the pupil both directly and from the wall). Russian roulette is
+// off: its decisions depend on the throughput, so with it the share scales only on average.
+TEST(LensScatter, ParticleShareScalesWithTheCoveredFraction) {
+  constexpr double kA = 0.028, kL = 0.1, kF = 0.1;
+  const Scene scene(test::mesh_of({test::tube_part("tube", kA, 0.0, kL, 64)}));
+  const auto field = geometry::FocalMask::rectangle(kF * std::tan(deg_to_rad(3.0)), kF * std::tan(deg_to_rad(1.5)));
+  std::vector<SourceDirection> dirs{{deg_to_rad(10.0), 0.0}, {deg_to_rad(40.0), 0.0}};
+  PstOptions options;
+  options.paths_per_angle = 20'000;
+  options.russian_roulette = false;
+  auto share = [&](double level, PstMethod method) {
+    auto lens = std::make_shared<const LensScatter>(LensScatter::parse(fmt::format("cl:{}", level), "test", kLambda));
+    PstProblem problem;
+    problem.scene = &scene;
+    problem.materials = assign_materials({parse_material_rule("*=lambertian:0.1", "test")}, scene.part_names());
+    problem.receiver = Receiver::focal_plane(kA, kF, field).with_lens_scatter(lens);
+    const PstCurve c = compute_pst(problem, dirs, method, options);
+    return std::vector<double>{c.points[0].by_part[1].second, c.points[1].by_part[1].second};
+  };
+  const double ratio = covered_fraction(600) / covered_fraction(300);
+  for (PstMethod m : {PstMethod::forward, PstMethod::adjoint}) {
+    const auto a = share(300, m), b = share(600, m);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_GT(a[k], 0.0) << method_name(m) << " " << k;
+      EXPECT_NEAR(b[k] / a[k], ratio, 1e-9 * ratio) << method_name(m) << " " << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace stray::raytrace
