@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <memory>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -17,6 +21,7 @@ namespace stray::raytrace {
 namespace {
 
 constexpr double kMaxLevel = 1000.0;  // IEST-STD-CC1246E tabulates levels 1 … 1000
+constexpr double kMinTableBsdf = 1e-30, kMaxTableBsdf = 1e12;  // a measured BSDF's plausible range, 1/sr
 
 double incidence(const Eigen::Vector3d& d) { return std::acos(std::clamp(-d.z(), 0.0, 1.0)); }
 Eigen::Vector2d beta_of(const Eigen::Vector3d& d) { return {d.x(), d.y()}; }
@@ -29,9 +34,31 @@ IncidenceTable disk_table(const RadialLobe& lobe) {
   return IncidenceTable([&](double theta) { return lobe.disk_integral(std::sin(theta)); });
 }
 
-RadialLobe read_table(const std::filesystem::path& file, std::string_view context) {
-  std::ifstream in(file);
-  if (!in) throw_input_error("{}: cannot open lens scatter table '{}'", context, file.string());
+// A lobe and its disk-integral table, built once per process for each analytic shape (they take a
+// fraction of a second; a sweep, a bisection or a test parses the same shapes again). Tables are
+// read every time (the file may change).
+struct Shape {
+  RadialLobe lobe;
+  IncidenceTable disk;
+};
+const Shape& analytic_shape(const std::string& key, const std::function<RadialLobe()>& build) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<Shape>> cache;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end()) return *it->second;
+  }
+  auto shape = std::make_unique<Shape>();
+  shape->lobe = build();
+  shape->disk = disk_table(shape->lobe);
+  const std::lock_guard<std::mutex> lock(mutex);
+  return *cache.try_emplace(key, std::move(shape)).first->second;  // a racing builder's copy is equal
+}
+
+}  // namespace
+
+RadialLobe LensScatter::read_table(std::istream& in, const std::string& file) {
   std::string line;
   int line_no = 0;
   bool angle = false, header = false;
@@ -48,11 +75,11 @@ RadialLobe read_table(const std::filesystem::path& file, std::string_view contex
       else if (text == "angle_deg,bsdf_sr") angle = true;
       else
         throw_input_error("{}:{}: the header must be 'delta_beta,bsdf_sr' or 'angle_deg,bsdf_sr' (got '{}')",
-                          file.string(), line_no, text);
+                          file, line_no, text);
       header = true;
       continue;
     }
-    const std::string where = fmt::format("{}:{}", file.string(), line_no);
+    const std::string where = fmt::format("{}:{}", file, line_no);
     const std::vector<double> v = parse_number_list(text, where);
     if (v.size() != 2) throw_input_error("{}: expected 2 columns, got {}", where, v.size());
     double x = v[0];
@@ -62,16 +89,29 @@ RadialLobe read_table(const std::filesystem::path& file, std::string_view contex
     } else if (!(x > 0 && x <= 2)) {
       throw_input_error("{}: delta_beta must be in (0, 2] (got {})", where, x);
     }
-    if (!(v[1] > 0)) throw_input_error("{}: bsdf_sr must be positive (got {})", where, v[1]);
+    if (!(v[1] >= kMinTableBsdf && v[1] <= kMaxTableBsdf))
+      throw_input_error("{}: bsdf_sr must be in [{:g}, {:g}] 1/sr (got {})", where, kMinTableBsdf, kMaxTableBsdf, v[1]);
     if (!r.empty() && !(x > r.back()))
       throw_input_error("{}: {} must increase from row to row", where, angle ? "angle_deg" : "delta_beta");
     r.push_back(x);
     h.push_back(v[1]);
   }
-  if (!header) throw_input_error("{}: empty lens scatter table (no header line)", file.string());
-  if (r.size() < 2) throw_input_error("{}: a lens scatter table needs at least two rows (got {})", file.string(), r.size());
+  if (!header) throw_input_error("{}: empty lens scatter table (no header line)", file);
+  if (r.size() < 2) throw_input_error("{}: a lens scatter table needs at least two rows (got {})", file, r.size());
+  if (r.size() > 10000) throw_input_error("{}: {} rows (at most 10000)", file, r.size());
+  // The last segment's power law continues to Δβ = 2: it must stay a BSDF too.
+  const std::size_t n = r.size();
+  if (r.back() < 2.0) {
+    const double p = std::log(h[n - 1] / h[n - 2]) / std::log(r[n - 1] / r[n - 2]);
+    const double end = h.back() * std::pow(2.0 / r.back(), p);
+    if (!(end >= kMinTableBsdf && end <= kMaxTableBsdf))
+      throw_input_error("{}: the last two rows' power law (slope {:.4g}) reaches {:.3g} 1/sr at delta_beta = 2, "
+                        "outside [{:g}, {:g}]; add rows further out", file, p, end, kMinTableBsdf, kMaxTableBsdf);
+  }
   return RadialLobe::from_points(std::move(r), std::move(h));
 }
+
+namespace {
 
 LensScatter::Term parse_term(std::string_view text, std::string_view context, double wavelength_m,
                              const std::filesystem::path& base_dir) {
@@ -104,12 +144,19 @@ LensScatter::Term parse_term(std::string_view text, std::string_view context, do
     const double shoulder = std::pow(b, 1.0 / g);
     if (!(shoulder > 1e-9)) throw_input_error("{}: B^(1/g) = {} is below 1e-9: the lobe is narrower than any lens", where, shoulder);
     t.kind = LensScatter::TermKind::abg;
-    t.lobe = RadialLobe::from_function([&](double r) { return a / (b + std::pow(r, g)); }, std::min(1e-2, 1e-2 * shoulder));
+    const Shape& shape = analytic_shape(fmt::format("abg:{:a},{:a},{:a}", a, b, g), [&] {
+      return RadialLobe::from_function([&](double r) { return a / (b + std::pow(r, g)); }, std::min(1e-2, 1e-2 * shoulder));
+    });
+    t.lobe = shape.lobe;
+    t.lobe_disk = shape.disk;
   } else if (name == "table") {
     std::filesystem::path file{std::string(params)};
     if (file.is_relative() && !base_dir.empty()) file = base_dir / file;
     t.kind = LensScatter::TermKind::table;
-    t.lobe = read_table(file, where);
+    std::ifstream in(file);
+    if (!in) throw_input_error("{}: cannot open lens scatter table '{}'", where, file.string());
+    t.lobe = LensScatter::read_table(in, file.string());
+    t.lobe_disk = disk_table(t.lobe);
   } else if (name == "roughness") {
     const auto v = numbers(1, 4);
     const double sigma_m = v[0] * 1e-9;
@@ -122,7 +169,11 @@ LensScatter::Term parse_term(std::string_view text, std::string_view context, do
     const double x = 2 * kPi * (n - 1) * sigma_m / wavelength_m;
     t.kind = LensScatter::TermKind::roughness;
     t.tis_normal = t.surfaces * x * x;
-    t.lobe = RadialLobe::from_function([&](double r) { return std::pow(1 + (r / l) * (r / l), 0.5 * s); }, 1e-2 * l);
+    const Shape& shape = analytic_shape(fmt::format("harvey:{:a},{:a}", l, s), [&] {
+      return RadialLobe::from_function([&](double r) { return std::pow(1 + (r / l) * (r / l), 0.5 * s); }, 1e-2 * l);
+    });
+    t.lobe = shape.lobe;
+    t.lobe_disk = shape.disk;
   } else if (name == "cl") {
     const auto v = numbers(1, 2);
     if (!(v[0] >= 1 && v[0] <= kMaxLevel))
@@ -132,12 +183,14 @@ LensScatter::Term parse_term(std::string_view text, std::string_view context, do
     t.level = v[0];
     t.tis_normal = t.surfaces * covered_fraction(t.level);
     t.absorbed = t.tis_normal;
-    t.lobe = particle_diffraction_lobe(wavelength_m);
+    const Shape& shape = analytic_shape(fmt::format("particles:{:a}", wavelength_m),
+                                        [&] { return particle_diffraction_lobe(wavelength_m); });
+    t.lobe = shape.lobe;
+    t.lobe_disk = shape.disk;
   } else {
     throw_input_error("{}: unknown lens scatter model '{}' (none, abg:A,B,G, table:FILE.csv, "
                       "roughness:SIGMA_NM[,SURFACES[,L[,S]]], cl:LEVEL[,SURFACES])", where, name);
   }
-  t.lobe_disk = disk_table(t.lobe);
   return t;
 }
 
@@ -179,7 +232,7 @@ LensScatter LensScatter::parse(std::string_view text, std::string_view context, 
     const double theta = 0.5 * kPi * i / (IncidenceTable::kNodes - 1);
     double out = 0.0;
     for (const Term& t : s.terms_) out += t.total(theta) + t.absorbed;
-    if (out > 1.0)
+    if (!(out <= 1.0))  // also NaN
       throw_input_error("{}: '{}' scatters and absorbs {:.6g} > 1 of the light at incidence {:.3g}° "
                         "(more than it receives)", context, text, out, rad_to_deg(theta));
   }

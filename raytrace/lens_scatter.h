@@ -24,6 +24,7 @@
 // the axis; β = (d_x, d_y), unchanged by the thin surface for the specular beam.
 #include <array>
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -77,6 +78,10 @@ class LensScatter {
   // to base_dir; the wavelength sets the roughness TIS and the particle diffraction.
   static LensScatter parse(std::string_view text, std::string_view context, double wavelength_m,
                            const std::filesystem::path& base_dir = {});
+
+  // A measured table (the `table:` term's file): header `delta_beta,bsdf_sr` or
+  // `angle_deg,bsdf_sr`, then rows; InputError naming `file`:LINE.
+  static RadialLobe read_table(std::istream& in, const std::string& file);
 
   bool empty() const { return terms_.empty(); }
   const std::string& description() const { return description_; }  // "none" when empty

@@ -52,7 +52,7 @@ RadialLobe particle_diffraction_lobe(double wavelength_m) {
   STRAY_CHECK(wavelength_m > 0);
   const double k = 2 * kPi / wavelength_m;
   const double a = std::log(kMinSizeUm), b = std::log(kMaxSizeUm);
-  constexpr int kSteps = 1500;
+  constexpr int kSteps = 600;
   const double h = (b - a) / kSteps;
   std::vector<double> radius_m(kSteps), weight(kSteps);  // weight: (πa²)²/λ² · density
   double area = 0.0;
@@ -72,7 +72,7 @@ RadialLobe particle_diffraction_lobe(double wavelength_m) {
         for (int i = 0; i < kSteps; ++i) g += weight[static_cast<std::size_t>(i)] * airy(k * radius_m[static_cast<std::size_t>(i)] * r);
         return g / area;
       },
-      r_min, 200);
+      r_min, 100);
 }
 
 }  // namespace stray::raytrace

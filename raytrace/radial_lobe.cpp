@@ -126,7 +126,7 @@ double RadialLobe::disk_integral(double s) const {
       const double c = std::clamp((1 - s * s - r * r) / (2 * s * r), -1.0, 1.0);
       return eval(r) * r * 2 * std::acos(-c) * drdu;
     };
-    z += integrate(f, 0.0, 1.0, 1e-10);
+    z += integrate(f, 0.0, 1.0, 1e-8);
   }
   return z;
 }
