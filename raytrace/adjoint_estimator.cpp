@@ -118,7 +118,7 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
           // The pupil is the adjoint path's first vertex: light of the source directions that reaches
           // it unobstructed is scattered towards the start direction (order 1) ...
           const Eigen::Vector3d d_out = -ray.direction;  // the light's direction into the lens
-          for (std::size_t j = 0; j < n_dirs; ++j) {
+          for (std::size_t j = 0; j < n_dirs && options.max_order >= 1; ++j) {
             const double cos_in = towards[j].z();
             if (cos_in <= 0) continue;
             const Eigen::Vector3d d_in = -towards[j];

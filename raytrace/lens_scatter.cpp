@@ -22,6 +22,7 @@ namespace {
 
 constexpr double kMaxLevel = 1000.0;  // IEST-STD-CC1246E tabulates levels 1 … 1000
 constexpr double kMinTableBsdf = 1e-30, kMaxTableBsdf = 1e12;  // a measured BSDF's plausible range, 1/sr
+constexpr double kMaxTableSlope = 20.0;  // |d ln f / d ln Δβ| between rows (measured lobes: within ±4)
 
 double incidence(const Eigen::Vector3d& d) { return std::acos(std::clamp(-d.z(), 0.0, 1.0)); }
 Eigen::Vector2d beta_of(const Eigen::Vector3d& d) { return {d.x(), d.y()}; }
@@ -93,6 +94,12 @@ RadialLobe LensScatter::read_table(std::istream& in, const std::string& file) {
       throw_input_error("{}: bsdf_sr must be in [{:g}, {:g}] 1/sr (got {})", where, kMinTableBsdf, kMaxTableBsdf, v[1]);
     if (!r.empty() && !(x > r.back()))
       throw_input_error("{}: {} must increase from row to row", where, angle ? "angle_deg" : "delta_beta");
+    if (!r.empty()) {
+      const double slope = std::log(v[1] / h.back()) / std::log(x / r.back());
+      if (!(std::abs(slope) <= kMaxTableSlope))
+        throw_input_error("{}: the BSDF changes as delta_beta^{:.4g} from the row before (|slope| at most {:g} in log-log)",
+                          where, slope, kMaxTableSlope);
+    }
     r.push_back(x);
     h.push_back(v[1]);
   }
@@ -165,7 +172,12 @@ LensScatter::Term parse_term(std::string_view text, std::string_view context, do
     const double l = v.size() > 2 ? v[2] : 0.01, s = v.size() > 3 ? v[3] : -2.0;
     if (!(l > 1e-6 && l <= 1)) throw_input_error("{}: Harvey L must be in (1e-6, 1] (got {})", where, l);
     if (!(s < 0 && s >= -4)) throw_input_error("{}: Harvey S must be in [-4, 0) (got {})", where, s);
-    const double n = optics::GlassCatalog::standard().index("N-BK7", wavelength_m);
+    double n = 0.0;
+    try {
+      n = optics::GlassCatalog::standard().index("N-BK7", wavelength_m);
+    } catch (const InputError& e) {
+      throw_input_error("{}: the N-BK7 index at {:g} nm: {}", where, wavelength_m * 1e9, e.what());
+    }
     const double x = 2 * kPi * (n - 1) * sigma_m / wavelength_m;
     t.kind = LensScatter::TermKind::roughness;
     t.tis_normal = t.surfaces * x * x;
@@ -221,6 +233,9 @@ LensScatter LensScatter::parse(std::string_view text, std::string_view context, 
     const std::string_view piece = text.substr(begin, plus == std::string_view::npos ? std::string_view::npos : plus - begin);
     if (piece.empty()) throw_input_error("{}: empty term in '{}' (terms are joined by '+')", context, text);
     if (piece == "none") throw_input_error("{}: 'none' cannot be summed with other terms", context);
+    for (const Term& t : s.terms_)
+      if (t.description == piece)
+        throw_input_error("{}: term '{}' appears twice in '{}' (write SURFACES instead, e.g. cl:300,2)", context, piece, text);
     s.terms_.push_back(parse_term(piece, context, wavelength_m, base_dir));
     if (plus == std::string_view::npos) break;
     begin = plus + 1;

@@ -14,6 +14,7 @@ double simpson_step(const std::function<double(double)>& f, double a, double b, 
   const double left = (m - a) / 6 * (fa + 4 * flm + fm);
   const double right = (b - m) / 6 * (fm + 4 * frm + fb);
   const double delta = left + right - whole;
+  if (!std::isfinite(delta)) return left + right;  // NaN/inf never converges: hand it back, callers refuse it
   if (depth <= 0 || std::abs(delta) <= 15 * tol) return left + right + delta / 15;
   return simpson_step(f, a, m, fa, flm, fm, left, tol / 2, depth - 1) +
          simpson_step(f, m, b, fm, frm, fb, right, tol / 2, depth - 1);
@@ -29,6 +30,7 @@ double integrate(const std::function<double(double)>& f, double a, double b, dou
     const double x0 = a + (b - a) * i / panels, x1 = a + (b - a) * (i + 1) / panels;
     coarse += (x1 - x0) / 6 * (f(x0) + 4 * f(0.5 * (x0 + x1)) + f(x1));
   }
+  if (!std::isfinite(coarse)) return coarse;
   const double tol = rel_tol * std::max(std::abs(coarse), 1e-300) / panels;
   double sum = 0.0;
   for (int i = 0; i < panels; ++i) {

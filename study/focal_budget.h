@@ -12,8 +12,9 @@
 //    not depend on the level, raytrace/particle_scatter.h), so the focal curve at level L is
 //        PST_focal(L) = PST_focal − Σ_cl PST_cl + Σ_cl PST_cl · PAC(L)/PAC(L_cl)
 //    and each trial level reruns only the convolutions, the orbit sweep and the verdicts; a
-//    bisection in log L over [1, 1000]. The specular beam's own loss (2·PAC, < 0.3 % up to level
-//    700) is not rescaled.
+//    bisection in log L over [1, 1000]. The specular beam's own extra loss at the new level (2·PAC:
+//    1.2 % at level 570, 3.3 % at 700, 23 % at 1000) is neglected, on the star's signal and on the
+//    specular stray parts alike.
 #include <array>
 #include <optional>
 #include <string>

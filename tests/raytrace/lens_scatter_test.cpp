@@ -110,7 +110,7 @@ TEST(LensScatter, TableReadsBothColumnsAndExtrapolatesAsStated) {
 TEST(LensScatter, BadModelsAreInputErrors) {
   for (const char* bad : {"abg:-1,1,2", "abg:1,0,2", "abg:1e-3,1e-3", "roughness:0", "roughness:1,0", "cl:0.5",
                           "cl:2000", "speckle:1", "abg:1e-3,1e-3,2+", "none+cl:300", "abg:10,1e-6,2",
-                          "table:/no/such/file.csv", "roughness:nan"})
+                          "table:/no/such/file.csv", "roughness:nan", "cl:300+cl:300"})
     EXPECT_THROW(LensScatter::parse(bad, "--lens-scatter", kLambda), InputError) << bad;
 }
 
@@ -249,6 +249,47 @@ TEST(LensScatter, ParticleShareScalesWithTheCoveredFraction) {
       ASSERT_GT(a[k], 0.0) << method_name(m) << " " << k;
       EXPECT_NEAR(b[k] / a[k], ratio, 1e-9 * ratio) << method_name(m) << " " << k;
     }
+  }
+}
+
+}  // namespace
+}  // namespace stray::raytrace
+
+namespace stray::raytrace {
+namespace {
+
+// Baffle light through the pupil: a Lambertian tube whose wall the field sees, the source beyond
+// the direct cut-off (only wall light reaches the pupil). Forward (disk next-event estimation and
+// the continued path, balance heuristic) and adjoint (the pupil's scattered branch) agree on the
+// optics_scatter share within 3σ; with max_order 0 neither scores any lens scatter (it is a
+// scatter event).
+TEST(LensScatter, WallLightThroughThePupilForwardEqualsAdjoint) {
+  constexpr double kA = 0.028, kL = 0.1, kF = 0.1;
+  const Scene scene(test::mesh_of({test::tube_part("tube", kA, 0.0, kL, 64)}));
+  const auto field = geometry::FocalMask::rectangle(kF * std::tan(deg_to_rad(3.0)), kF * std::tan(deg_to_rad(1.5)));
+  auto lens = std::make_shared<const LensScatter>(LensScatter::parse("abg:1e-3,1e-3,2+cl:500", "test", kLambda));
+  PstProblem problem;
+  problem.scene = &scene;
+  problem.materials = assign_materials({parse_material_rule("*=lambertian:0.3", "test")}, scene.part_names());
+  problem.receiver = Receiver::focal_plane(kA, kF, field).with_lens_scatter(lens);
+  std::vector<SourceDirection> dirs{{deg_to_rad(40.0), 0.0}, {deg_to_rad(70.0), 0.0}};
+  PstOptions options;
+  options.paths_per_angle = 200'000;
+  const PstCurve fwd = compute_pst(problem, dirs, PstMethod::forward, options);
+  const PstCurve adj = compute_pst(problem, dirs, PstMethod::adjoint, options);
+  constexpr auto kOptics = static_cast<std::size_t>(Mechanism::optics_scatter);
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    const double f = fwd.points[k].by_mechanism[kOptics], a = adj.points[k].by_mechanism[kOptics];
+    ASSERT_GT(f, 0.0);
+    // The optics share's error: bounded by the total's (the same paths carry both parts).
+    const double se = std::hypot(fwd.points[k].pst.std_error, adj.points[k].pst.std_error);
+    EXPECT_NEAR(f, a, 3 * se) << dirs[k].theta_rad;
+  }
+  options.max_order = 0;
+  options.paths_per_angle = 20'000;
+  for (PstMethod m : {PstMethod::forward, PstMethod::adjoint}) {
+    const PstCurve c = compute_pst(problem, dirs, m, options);
+    for (const auto& p : c.points) EXPECT_EQ(p.pst.mean, 0.0) << method_name(m);
   }
 }
 
