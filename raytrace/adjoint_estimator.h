@@ -18,7 +18,12 @@
 // point, a cosine-weighted direction up, W0 = π(1 − R_det)); a vertex lit only through the lens
 // (a shadow ray to the source meets a lens surface) cannot be connected, so the forward pass there
 // also traces, with next-event estimation, every path whose first scatter is reached through the
-// optics (and only those): the two estimates are disjoint, complete and added. Each path uses Rng(seed, kAdjointStream, path index); blocks merge in a fixed order.
+// optics (and only those): the two estimates are disjoint, complete and added. With the ideal
+// lens's lumped scatter (raytrace/lens_scatter.h, docs/model.md §5.3) the start point y is the
+// pupil vertex: every source direction whose shadow ray from y leaves the baffle scores
+// W0·f(−s_j → d)·cos θ_j (order 1), then the path goes on unscattered (weight T_s/(1 − q)) or,
+// with probability q = 1/2, from an incoming direction sampled from the scatter (its weight/q).
+// Each path uses Rng(seed, kAdjointStream, path index); blocks merge in a fixed order.
 #include <span>
 
 #include "raytrace/pst_problem.h"

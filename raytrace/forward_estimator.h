@@ -13,6 +13,11 @@
 //  - the path continues by sampling the scatter model (throughput ·= weight), with Russian
 //    roulette below a throughput threshold (survivors divided by the survival probability: unbiased),
 //    and is cut after max_order scatter events (the cut power is reported as truncated).
+//  - with the ideal lens's lumped scatter (raytrace/lens_scatter.h, docs/model.md §5.3) a crossing
+//    scores its specular part × T_s as above, and its scattered part onto the mask by next-event
+//    estimation to a uniform mask point and by sampling the lens BSDF (balance heuristic, no ray);
+//    light reaches that pupil from a vertex by the continued path or by next-event estimation to a
+//    uniform point of the aperture disk (one shadow ray), again by the balance heuristic.
 // Scores are normalised by disk_area/averaging_area so that PST = mean path score. Each path uses
 // Rng(seed, angle index, path index).
 #include <functional>
