@@ -4,8 +4,10 @@
 //    incidence, π A ln(1 + 1/B), and at an angle outside the field on an absorbing baffle all of
 //    the PST is optics_scatter, carried by the lens_scatter:TERM part;
 //  - the scenario key gives the same numbers as the flag (same seed);
-//  - `stray sweep --vary cl_level` ranks by the focal PST at 40° (one cl term: the same paths at
-//    every level, its share scaled by the covered fraction), which grows with the level;
+//  - `stray sweep --vary cl_level` on the default scenario (no wall in the field: the focal light is
+//    all lens scatter) ranks by the focal PST at 40°, which grows with the level (×5 and ×17 from
+//    100 to 500 to 900: the covered fraction's growth). On a baffle whose wall the field sees it
+//    need not: the particles also take 2·PAC out of the specular beam;
 //  - `stray run --quick` writes the cleanliness limit and the worst focal breakdown into
 //    summary.json and the report's answers;
 //  - bad input exits 2 naming the flag or key and leaves no file behind: --lens-scatter with the
@@ -81,7 +83,9 @@ TEST(LensScatterCli, ScenarioKeyEqualsTheFlag) {
 
 TEST(LensScatterCli, SweepVariesTheCleanlinessLevel) {
   const fs::path dir = scratch();
-  const CliRun r = run(dir, "sweep " + q(kFast) + " --set 'optics.lens_scatter=\"cl:100\"' "
+  // The default scenario (its vanes hide the walls from the field: all focal light is lens
+  // scatter), few forward paths; cl_level replaces the 300 of roughness:1,6+cl:300.
+  const CliRun r = run(dir, "sweep --set pst.rays=20000 --set 'pst.method=\"forward\"' --set 'pst.angles_deg=\"30:40:10\"' "
                                 "--vary cl_level=100:900:400 --rank pst-focal --at-deg 40 --out sw");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(std::ifstream(dir / "sw" / "summary.json"));
@@ -89,7 +93,9 @@ TEST(LensScatterCli, SweepVariesTheCleanlinessLevel) {
   std::vector<std::pair<double, double>> by_level;
   for (const auto& v : j["variants"]) by_level.emplace_back(v["values"][0].get<double>(), v["figure"].get<double>());
   std::sort(by_level.begin(), by_level.end());
-  EXPECT_LT(by_level[0].second, by_level[2].second);  // more particles, more focal stray light
+  EXPECT_LT(by_level[0].second, by_level[1].second);  // more particles, more focal stray light
+  EXPECT_LT(by_level[1].second, by_level[2].second);
+  EXPECT_GT(by_level[0].second, 0.0);
 }
 
 TEST(LensScatterCli, RunReportsTheCleanlinessLimit) {
