@@ -90,13 +90,17 @@ double fom(const raytrace::PstPoint& p, double seconds) {
   return (rel > 0 && seconds > 0) ? 1.0 / (rel * rel * seconds) : 0.0;
 }
 
-// Forward focal paths/s through the ideal lens without and with the lumped lens scatter of the
-// default scenario (issue 15: the scatter may cost at most 30 %), per angle, with the 3° × 6° field
-// rectangle as the mask.
-nlohmann::json lens_scatter_bench(const raytrace::Scene& baffle_scene, double exit_radius_m, std::uint64_t paths,
-                                  std::uint64_t seed) {
-  const std::vector<raytrace::MaterialRule> rules = {raytrace::parse_material_rule("*=lambertian:0.04", "stray bench")};
-  const std::string model = "roughness:1,6+cl:300";
+// The 3° × 6° field rectangle on the focal plane of focal length f_m: the mask of the focal benches.
+geometry::FocalMask field_rectangle(double f_m) {
+  return geometry::FocalMask::rectangle(f_m * std::tan(deg_to_rad(1.5)), f_m * std::tan(deg_to_rad(3.0)));
+}
+
+// Forward focal paths/s of `base` and of `other` at 10°, 30° and 60° (best of two runs each, all
+// threads): by_angle {"10": {BASE_KEY, OTHER_KEY, ratio}}, the two rates over the three angles
+// (paths / total time) under the same keys, and their ratio other / base.
+nlohmann::json compare_focal_rates(const raytrace::PstProblem& base, const char* base_key,
+                                   const raytrace::PstProblem& other, const char* other_key, std::uint64_t paths,
+                                   std::uint64_t seed) {
   raytrace::PstOptions opt;
   opt.seed = seed;
   opt.paths_per_angle = paths;
@@ -105,27 +109,36 @@ nlohmann::json lens_scatter_bench(const raytrace::Scene& baffle_scene, double ex
     const double t = best_of(2, [&] { raytrace::compute_pst(problem, dir, raytrace::PstMethod::forward, opt); });
     return static_cast<double>(paths) / t;
   };
-  const double f = 0.1;
-  const auto mask = geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0)));
-  const raytrace::Receiver plain = raytrace::Receiver::focal_plane(exit_radius_m, f, mask);
+  nlohmann::json per_angle = nlohmann::json::object();
+  double t_base = 0, t_other = 0;  // seconds per path, summed over the angles
+  for (double a : {10.0, 30.0, 60.0}) {
+    const double rb = rate(base, a), ro = rate(other, a);
+    per_angle[fmt::format("{:g}", a)] = {{base_key, rb}, {other_key, ro}, {"ratio", ro / rb}};
+    t_base += 1 / rb;
+    t_other += 1 / ro;
+  }
+  return {{"paths_per_angle", paths},
+          {"by_angle", per_angle},
+          {base_key, 3 / t_base},
+          {other_key, 3 / t_other},
+          {"ratio", t_base / t_other}};
+}
+
+// Forward focal paths/s through the ideal lens without and with the lumped lens scatter of the
+// default scenario (issue 15: the scatter may cost at most 30 %).
+nlohmann::json lens_scatter_bench(const raytrace::Scene& baffle_scene, double exit_radius_m, std::uint64_t paths,
+                                  std::uint64_t seed) {
+  const std::vector<raytrace::MaterialRule> rules = {raytrace::parse_material_rule("*=lambertian:0.04", "stray bench")};
+  const std::string model = "roughness:1,6+cl:300";
+  const raytrace::Receiver plain = raytrace::Receiver::focal_plane(exit_radius_m, 0.1, field_rectangle(0.1));
   const auto scatter = std::make_shared<const raytrace::LensScatter>(raytrace::LensScatter::parse(model, "stray bench", 550e-9));
   const raytrace::PstProblem ideal = study::pst_problem(baffle_scene, rules, plain);
   const raytrace::PstProblem lumped = study::pst_problem(baffle_scene, rules, plain.with_lens_scatter(scatter));
-  nlohmann::json per_angle = nlohmann::json::object();
-  double t_ideal = 0, t_lumped = 0;
-  for (double a : {10.0, 30.0, 60.0}) {
-    const double ri = rate(ideal, a), rl = rate(lumped, a);
-    per_angle[fmt::format("{:g}", a)] = {{"ideal_paths_per_s", ri}, {"lens_scatter_paths_per_s", rl}, {"ratio", rl / ri}};
-    t_ideal += 1 / ri;
-    t_lumped += 1 / rl;
-  }
-  return {{"model", model},
-          {"paths_per_angle", paths},
-          {"by_angle", per_angle},
-          {"ideal_paths_per_s", 3 / t_ideal},
-          {"lens_scatter_paths_per_s", 3 / t_lumped},
-          {"ratio", t_ideal / t_lumped},
-          {"slowdown_percent", 100 * (t_lumped / t_ideal - 1)}};
+  nlohmann::json j =
+      compare_focal_rates(ideal, "ideal_paths_per_s", lumped, "lens_scatter_paths_per_s", paths, seed);
+  j["model"] = model;
+  j["slowdown_percent"] = 100 * (1 / j["ratio"].get<double>() - 1);
+  return j;
 }
 
 // Forward focal paths/s through the ideal lens and through the traced Double Gauss, per angle.
@@ -133,40 +146,17 @@ nlohmann::json lens_bench(const geometry::BaffleDesign& design, const raytrace::
                           std::uint64_t paths, std::uint64_t seed) {
   const std::vector<raytrace::MaterialRule> rules = {raytrace::parse_material_rule("*=lambertian:0.04", "stray bench")};
   const double r = design.spec.exit_radius_m;
-  raytrace::PstOptions opt;
-  opt.seed = seed;
-  opt.paths_per_angle = paths;
-  auto rate = [&](const raytrace::PstProblem& problem, double angle_deg) {
-    const std::vector<raytrace::SourceDirection> dir = {{deg_to_rad(angle_deg), 0.0}};
-    const double t = best_of(2, [&] { raytrace::compute_pst(problem, dir, raytrace::PstMethod::forward, opt); });
-    return static_cast<double>(paths) / t;
-  };
-  auto rectangle = [](double f) {
-    return geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0)));
-  };
   const raytrace::PstProblem ideal =
-      study::pst_problem(baffle_scene, rules, raytrace::Receiver::focal_plane(r, 0.1, rectangle(0.1)));
+      study::pst_problem(baffle_scene, rules, raytrace::Receiver::focal_plane(r, 0.1, field_rectangle(0.1)));
   const std::string file = std::string(STRAY_LENS_DIR) + "/double_gauss_US583336-2.zmx";
   study::LensSetup lens = study::load_lens(file, raytrace::TracedLensOptions{}, r);
-  study::fit_lens_to_mask(lens, rectangle(lens.lens.efl_m), r);
+  study::fit_lens_to_mask(lens, field_rectangle(lens.lens.efl_m), r);
   const study::TraceProblem through_lens =
-      study::trace_problem(design.mesh, rules, study::lens_receiver(lens, r, rectangle(lens.lens.efl_m)), &lens);
-  const raytrace::PstProblem& traced = through_lens.problem;
-  nlohmann::json per_angle = nlohmann::json::object();
-  double t_ideal = 0, t_traced = 0;  // seconds per path, summed over the angles
-  for (double a : {10.0, 30.0, 60.0}) {
-    const double ri = rate(ideal, a), rt = rate(traced, a);
-    per_angle[fmt::format("{:g}", a)] = {{"ideal_paths_per_s", ri}, {"traced_paths_per_s", rt}, {"ratio", rt / ri}};
-    t_ideal += 1 / ri;
-    t_traced += 1 / rt;
-  }
-  return {{"lens_file", "assets/lenses/double_gauss_US583336-2.zmx"},
-          {"traced_surfaces", lens.lens.surfaces.size() - 1},
-          {"paths_per_angle", paths},
-          {"by_angle", per_angle},
-          {"ideal_paths_per_s", 3 / t_ideal},
-          {"traced_paths_per_s", 3 / t_traced},
-          {"ratio", t_ideal / t_traced}};
+      study::trace_problem(design.mesh, rules, study::lens_receiver(lens, r, field_rectangle(lens.lens.efl_m)), &lens);
+  nlohmann::json j = compare_focal_rates(ideal, "ideal_paths_per_s", through_lens.problem, "traced_paths_per_s", paths, seed);
+  j["lens_file"] = "assets/lenses/double_gauss_US583336-2.zmx";
+  j["traced_surfaces"] = lens.lens.surfaces.size() - 1;
+  return j;
 }
 
 void run_bench(const BenchOptions& o, const GlobalOptions& global) {

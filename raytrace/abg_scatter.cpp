@@ -54,19 +54,8 @@ double AbgScatter::lobe_reflectance_exact(double theta_i_rad) const {
     z += integrate([&](double t) { const double r = std::exp(t); return 2 * kPi * lobe(r) * r * r; },
                    std::log(r_lo), std::log(inner), 1e-11);
   }
-  if (b0 > 0) {
-    // Annulus r ∈ [1−b0, 1+b0] with r = 1 − b0 + 2 b0·s(u), s(u) = 3u² − 2u³ (smooths the square-root
-    // behaviour of Φ at both ends); the peak near r = 0 at grazing incidence is resolved adaptively.
-    auto f = [&](double u) {
-      const double s = u * u * (3 - 2 * u);
-      const double drdu = 2 * b0 * 6 * u * (1 - u);
-      const double r = inner + 2 * b0 * s;
-      if (r <= 0 || drdu <= 0) return 0.0;
-      const double c = std::clamp((1 - b0 * b0 - r * r) / (2 * b0 * r), -1.0, 1.0);
-      return lobe(r) * r * 2 * std::acos(-c) * drdu;
-    };
-    z += integrate(f, 0.0, 1.0, 1e-11);
-  }
+  // Annulus r ∈ [1−b0, 1+b0]; the peak near r = 0 at grazing incidence is resolved adaptively.
+  if (b0 > 0) z += annulus_integral([this](double r) { return lobe(r); }, b0, 1e-11);
   return z;
 }
 

@@ -118,11 +118,11 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
           // The pupil is the adjoint path's first vertex: light of the source directions that reaches
           // it unobstructed is scattered towards the start direction (order 1) ...
           const Eigen::Vector3d d_out = -ray.direction;  // the light's direction into the lens
+          std::array<double, LensScatter::kMaxTerms> per_term{};
           for (std::size_t j = 0; j < n_dirs && options.max_order >= 1; ++j) {
             const double cos_in = towards[j].z();
             if (cos_in <= 0) continue;
-            const Eigen::Vector3d d_in = -towards[j];
-            const double f = lens->eval(d_in, d_out);
+            const double f = lens->eval(lens->incident(-towards[j]), d_out, per_term.data());
             if (!(f > 0)) continue;
             if (scene.occluded(Ray{ray.origin_m, towards[j]})) continue;
             const double v = start.weight * f * cos_in;
@@ -130,7 +130,7 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
             tallies[j].by_order[1] += v;
             tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::optics_scatter)] += v;
             for (std::size_t i = 0; i < lens->term_count(); ++i)
-              tallies[j].by_part[problem.lens_scatter_part(i)] += v * lens->term_eval(i, d_in, d_out) / f;
+              tallies[j].by_part[problem.lens_scatter_part(i)] += v * per_term[i] / f;
           }
           // ... then the path goes on either unscattered (the specular transmittance) or from an
           // incoming direction sampled from the scatter (raytrace/lens_scatter.h), half and half.

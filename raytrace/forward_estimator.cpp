@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <optional>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -140,44 +141,34 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     const Frame frame = Frame::from_normal(n);
     const Eigen::Vector3d wi = frame.to_local(-ray.direction);
 
-    // Next-event estimation towards the receiver.
+    // A next-event connection from this vertex: the light it carries, f·cos·G, weighted against
+    // BSDF sampling of the same direction (with MIS: p_nee/(p_nee + p_bsdf), p_nee = 1/G; bounded
+    // even where G diverges, at wall points next to the aperture rim); none when invalid or blocked.
+    auto connect = [&](const Receiver::Connection& link) -> std::optional<double> {
+      if (!link.valid) return std::nullopt;
+      const Eigen::Vector3d wo = frame.to_local(link.direction);
+      const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
+      if (!(f > 0)) return std::nullopt;
+      Ray shadow;
+      shadow.origin_m = scene.leave_surface(p, n, link.direction);
+      shadow.direction = link.direction;
+      shadow.tfar_m = link.distance_m - scene.offset_m();
+      if (scene.occluded(shadow)) return std::nullopt;
+      const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
+      return throughput * f * wo.z() * link.factor * mis_weight;
+    };
+    // Next-event estimation towards the receiver ...
     if (c.nee && !model.is_specular()) {
       const Receiver::Connection link = receiver.sample_connection(p, rng);
-      if (link.valid) {
-        const Eigen::Vector3d wo = frame.to_local(link.direction);
-        const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
-        if (f > 0) {
-          Ray shadow;
-          shadow.origin_m = scene.leave_surface(p, n, link.direction);
-          shadow.direction = link.direction;
-          shadow.tfar_m = link.distance_m - scene.offset_m();
-          if (!scene.occluded(shadow)) {
-            // With MIS: f·cos·G·p_nee/(p_nee + p_bsdf), p_nee = 1/G; bounded even where G diverges
-            // (wall points next to the aperture rim).
-            const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
-            const double t = lens ? lens->specular_transmittance(link.direction) : 1.0;
-            add_specular(throughput * f * wo.z() * link.factor * mis_weight * t, order, hit.part, link.direction);
-          }
-        }
+      if (const std::optional<double> v = connect(link)) {
+        const double t = lens ? lens->specular_transmittance(link.direction) : 1.0;
+        add_specular(*v * t, order, hit.part, link.direction);
       }
     }
     // ... and onto the pupil of the lumped lens scatter (a uniform point of the aperture disk).
     if (lens && c.nee && !model.is_specular() && order < c.options.max_order) {
       const Receiver::Connection link = receiver.sample_disk_connection(p, rng);
-      if (link.valid) {
-        const Eigen::Vector3d wo = frame.to_local(link.direction);
-        const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
-        if (f > 0) {
-          Ray shadow;
-          shadow.origin_m = scene.leave_surface(p, n, link.direction);
-          shadow.direction = link.direction;
-          shadow.tfar_m = link.distance_m - scene.offset_m();
-          if (!scene.occluded(shadow)) {
-            const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
-            score_pupil(throughput * f * wo.z() * link.factor * mis_weight, order + 1, link.direction);
-          }
-        }
-      }
+      if (const std::optional<double> v = connect(link)) score_pupil(*v, order + 1, link.direction);
     }
 
     // Continue by sampling the scatter model.

@@ -270,26 +270,17 @@ double LensScatter::specular_transmittance(const Eigen::Vector3d& d_in) const {
   return std::max(0.0, 1.0 - out);
 }
 
-double LensScatter::term_eval(std::size_t i, const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const {
-  if (!(d_in.z() < 0) || !(d_out.z() < 0)) return 0.0;
-  const Term& t = terms_[i];
-  const double th = incidence(d_in);
-  const double z = t.lobe_disk(th);
-  if (!(z > 0)) return 0.0;
-  const double r = (beta_of(d_out) - beta_of(d_in)).norm();
-  return t.total(th) * t.lobe.eval(r) / z;
-}
-
 double LensScatter::eval(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const {
-  double f = 0.0;
-  for (std::size_t i = 0; i < terms_.size(); ++i) f += term_eval(i, d_in, d_out);
-  return f;
+  return d_in.z() < 0 ? eval(incident(d_in), d_out) : 0.0;
 }
 
 double LensScatter::pdf(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const {
-  const double t = tis(d_in);
-  if (!(t > 0) || !(d_out.z() < 0)) return 0.0;
-  return eval(d_in, d_out) * (-d_out.z()) / t;
+  return d_in.z() < 0 ? pdf(incident(d_in), d_out) : 0.0;
+}
+
+double LensScatter::pdf(const Incident& in, const Eigen::Vector3d& d_out) const {
+  if (!(in.tis > 0) || !(d_out.z() < 0)) return 0.0;
+  return eval(in, d_out) * (-d_out.z()) / in.tis;
 }
 
 LensScatter::Incident LensScatter::incident(const Eigen::Vector3d& d_in) const {
@@ -337,7 +328,7 @@ LensScatter::Sample LensScatter::sample(const Incident& in, Rng& rng) const {
   if (!terms_[pick].lobe.sample(in.beta, rng, beta)) return s;
   s.direction = down_of(beta);
   if (!(s.direction.z() < 0)) return s;
-  s.pdf_sr = eval(in, s.direction) * (-s.direction.z()) / in.tis;
+  s.pdf_sr = pdf(in, s.direction);
   s.valid = s.pdf_sr > 0;
   return s;
 }

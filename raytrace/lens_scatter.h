@@ -71,6 +71,7 @@ class LensScatter {
   Incident incident(const Eigen::Vector3d& d_in) const;
   // f(d_in → d_out), with each term's share in per_term[i] when given.
   double eval(const Incident& in, const Eigen::Vector3d& d_out, double* per_term = nullptr) const;
+  double pdf(const Incident& in, const Eigen::Vector3d& d_out) const;  // eval·cos θ_out / TIS
   Sample sample(const Incident& in, Rng& rng) const;
 
   LensScatter() = default;  // none
@@ -91,7 +92,6 @@ class LensScatter {
   double tis(const Eigen::Vector3d& d_in) const;
   double specular_transmittance(const Eigen::Vector3d& d_in) const;
   double eval(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const;  // 1/sr
-  double term_eval(std::size_t i, const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const;
   // Solid-angle density of sample(): eval·cos θ_out / TIS(θi).
   double pdf(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const;
 

@@ -41,4 +41,17 @@ double integrate(const std::function<double(double)>& f, double a, double b, dou
   return sum;
 }
 
+double annulus_integral(const std::function<double(double)>& lobe, double s, double rel_tol) {
+  const double inner = 1.0 - s;
+  auto f = [&](double u) {
+    const double w = u * u * (3 - 2 * u);
+    const double drdu = 2 * s * 6 * u * (1 - u);
+    const double r = inner + 2 * s * w;
+    if (r <= 0 || drdu <= 0) return 0.0;
+    const double c = std::clamp((1 - s * s - r * r) / (2 * s * r), -1.0, 1.0);
+    return lobe(r) * r * 2 * std::acos(-c) * drdu;
+  };
+  return integrate(f, 0.0, 1.0, rel_tol);
+}
+
 }  // namespace stray::raytrace

@@ -116,18 +116,7 @@ double RadialLobe::disk_integral(double s) const {
   s = std::clamp(s, 0.0, 1.0);
   const double inner = 1.0 - s;
   double z = 2 * kPi * radial_integral(inner);
-  if (s > 0) {
-    // r = 1 − s + 2s·w(u), w = 3u² − 2u³: smooths Φ's square-root ends.
-    auto f = [&](double u) {
-      const double w = u * u * (3 - 2 * u);
-      const double drdu = 2 * s * 6 * u * (1 - u);
-      const double r = inner + 2 * s * w;
-      if (r <= 0 || drdu <= 0) return 0.0;
-      const double c = std::clamp((1 - s * s - r * r) / (2 * s * r), -1.0, 1.0);
-      return eval(r) * r * 2 * std::acos(-c) * drdu;
-    };
-    z += integrate(f, 0.0, 1.0, 1e-8);
-  }
+  if (s > 0) z += annulus_integral([this](double r) { return eval(r); }, s, 1e-8);
   return z;
 }
 

@@ -38,6 +38,23 @@ Eigen::Vector3d down(double theta_deg, double phi_deg = 0) {
   return {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), -std::cos(t)};
 }
 
+// The tube of the pupil tests: radius kA (= the lens's clear radius), length kL, `facets` walls,
+// in front of the ideal lens (f = kF, the 6° × 3° field rectangle as the mask) with the lumped
+// scatter `model`, every part `material`.
+constexpr double kA = 0.028, kL = 0.1, kF = 0.1;
+const double kHx = kF * std::tan(deg_to_rad(3.0)), kHy = kF * std::tan(deg_to_rad(1.5));
+
+Scene tube_scene(int facets) { return Scene(test::mesh_of({test::tube_part("tube", kA, 0.0, kL, facets)})); }
+
+PstProblem pupil_problem(const Scene& scene, const std::string& material, const std::string& model) {
+  PstProblem problem;
+  problem.scene = &scene;
+  problem.materials = assign_materials({parse_material_rule("*=" + material, "test")}, scene.part_names());
+  problem.receiver = Receiver::focal_plane(kA, kF, geometry::FocalMask::rectangle(kHx, kHy))
+                         .with_lens_scatter(std::make_shared<const LensScatter>(LensScatter::parse(model, "test", kLambda)));
+  return problem;
+}
+
 TEST(LensScatter, AbgTisIsItsClosedForm) {
   for (const auto& [a, b] : {std::pair{1e-3, 1e-3}, std::pair{2e-4, 1e-4}, std::pair{1e-5, 1e-6}}) {
     const LensScatter s = LensScatter::parse(fmt::format("abg:{},{},2", a, b), "test", kLambda);
@@ -172,21 +189,16 @@ TEST(LensScatter, IncomingWeightsAverageToTheAdjointIntegral) {
 
 // The closed form of the tube in front of the scattering pupil, for both estimators.
 TEST(LensScatter, TubeInFrontOfTheScatteringPupil) {
-  constexpr double kA = 0.028, kL = 0.1, kF = 0.1;
-  const Scene scene(test::mesh_of({test::tube_part("tube", kA, 0.0, kL, 256)}));
-  const auto field = geometry::FocalMask::rectangle(kF * std::tan(deg_to_rad(3.0)), kF * std::tan(deg_to_rad(1.5)));
-  auto lens = std::make_shared<const LensScatter>(LensScatter::parse("abg:2e-3,4e-4,2+roughness:3", "test", kLambda));
-  PstProblem problem;
-  problem.scene = &scene;
-  problem.materials = assign_materials({parse_material_rule("*=absorber", "test")}, scene.part_names());
-  problem.receiver = Receiver::focal_plane(kA, kF, field).with_lens_scatter(lens);
+  const Scene scene = tube_scene(256);
+  const PstProblem problem = pupil_problem(scene, "absorber", "abg:2e-3,4e-4,2+roughness:3");
+  const LensScatter* lens = problem.receiver.lens_scatter();
   std::vector<SourceDirection> dirs;
   for (double t : {5.0, 8.0, 12.0, 18.0, 25.0}) dirs.push_back({deg_to_rad(t), deg_to_rad(30.0)});
   PstOptions options;
   options.paths_per_angle = 300'000;
   const PstCurve fwd = compute_pst(problem, dirs, PstMethod::forward, options);
   const PstCurve adj = compute_pst(problem, dirs, PstMethod::adjoint, options);
-  const double hx = kF * std::tan(deg_to_rad(3.0)), hy = kF * std::tan(deg_to_rad(1.5));
+  const double hx = kHx, hy = kHy;
   const std::vector<std::string> names = problem.tally_part_names();
   ASSERT_EQ(names.size(), 3u);
   EXPECT_EQ(names[1], "lens_scatter:abg:2e-3,4e-4,2");
@@ -215,30 +227,18 @@ TEST(LensScatter, TubeInFrontOfTheScatteringPupil) {
   }
 }
 
-}  // namespace
-}  // namespace stray::raytrace
-
-namespace stray::raytrace {
-namespace {
-
 // docs/model.md §5.4 reuses the traced light at another cleanliness level: a cl term's share must
 // scale exactly with the covered fraction, path by path (same seed), in both estimators, on a
 // Lambertian tube (light reaching the pupil both directly and from the wall). Russian roulette is
 // off: its decisions depend on the throughput, so with it the share scales only on average.
 TEST(LensScatter, ParticleShareScalesWithTheCoveredFraction) {
-  constexpr double kA = 0.028, kL = 0.1, kF = 0.1;
-  const Scene scene(test::mesh_of({test::tube_part("tube", kA, 0.0, kL, 64)}));
-  const auto field = geometry::FocalMask::rectangle(kF * std::tan(deg_to_rad(3.0)), kF * std::tan(deg_to_rad(1.5)));
+  const Scene scene = tube_scene(64);
   std::vector<SourceDirection> dirs{{deg_to_rad(10.0), 0.0}, {deg_to_rad(40.0), 0.0}};
   PstOptions options;
   options.paths_per_angle = 20'000;
   options.russian_roulette = false;
   auto share = [&](double level, PstMethod method) {
-    auto lens = std::make_shared<const LensScatter>(LensScatter::parse(fmt::format("cl:{}", level), "test", kLambda));
-    PstProblem problem;
-    problem.scene = &scene;
-    problem.materials = assign_materials({parse_material_rule("*=lambertian:0.1", "test")}, scene.part_names());
-    problem.receiver = Receiver::focal_plane(kA, kF, field).with_lens_scatter(lens);
+    const PstProblem problem = pupil_problem(scene, "lambertian:0.1", fmt::format("cl:{}", level));
     const PstCurve c = compute_pst(problem, dirs, method, options);
     return std::vector<double>{c.points[0].by_part[1].second, c.points[1].by_part[1].second};
   };
@@ -252,26 +252,14 @@ TEST(LensScatter, ParticleShareScalesWithTheCoveredFraction) {
   }
 }
 
-}  // namespace
-}  // namespace stray::raytrace
-
-namespace stray::raytrace {
-namespace {
-
 // Baffle light through the pupil: a Lambertian tube whose wall the field sees, the source beyond
 // the direct cut-off (only wall light reaches the pupil). Forward (disk next-event estimation and
 // the continued path, balance heuristic) and adjoint (the pupil's scattered branch) agree on the
 // optics_scatter share within 3σ; with max_order 0 neither scores any lens scatter (it is a
 // scatter event).
 TEST(LensScatter, WallLightThroughThePupilForwardEqualsAdjoint) {
-  constexpr double kA = 0.028, kL = 0.1, kF = 0.1;
-  const Scene scene(test::mesh_of({test::tube_part("tube", kA, 0.0, kL, 64)}));
-  const auto field = geometry::FocalMask::rectangle(kF * std::tan(deg_to_rad(3.0)), kF * std::tan(deg_to_rad(1.5)));
-  auto lens = std::make_shared<const LensScatter>(LensScatter::parse("abg:1e-3,1e-3,2+cl:500", "test", kLambda));
-  PstProblem problem;
-  problem.scene = &scene;
-  problem.materials = assign_materials({parse_material_rule("*=lambertian:0.3", "test")}, scene.part_names());
-  problem.receiver = Receiver::focal_plane(kA, kF, field).with_lens_scatter(lens);
+  const Scene scene = tube_scene(64);
+  const PstProblem problem = pupil_problem(scene, "lambertian:0.3", "abg:1e-3,1e-3,2+cl:500");
   std::vector<SourceDirection> dirs{{deg_to_rad(40.0), 0.0}, {deg_to_rad(70.0), 0.0}};
   PstOptions options;
   options.paths_per_angle = 200'000;
