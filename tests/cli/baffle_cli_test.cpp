@@ -29,12 +29,7 @@ using stray::test::slurp;
 using stray::test::CliRun;
 CliRun run(const fs::path& dir, const std::string& args) { return stray::test::run_stray(args, dir); }
 
-std::vector<std::string> files_in(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using stray::test::files_in;
 
 TEST(BaffleCli, GenerateThenInspect) {
   const fs::path dir = scratch();

@@ -37,12 +37,7 @@ fs::path src(const std::string& rel) { return fs::path(STRAY_SOURCE_DIR) / rel; 
 const fs::path kGauss = src("assets/lenses/double_gauss_US583336-2.zmx");
 const fs::path kBaffle = src("assets/baffles/starmapper_default.obj");
 
-std::vector<std::string> files_in(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using stray::test::files_in;
 
 const fs::path kDoublet = src("tests/data/lenses/doublet_thorlabs_AC254-100-A.zmx");
 

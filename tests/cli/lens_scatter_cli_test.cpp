@@ -39,12 +39,7 @@ const fs::path kFast = src("tests/cli/scenarios/fast_starmapper.toml");
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-std::vector<std::string> files_in(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using stray::test::files_in;
 
 TEST(LensScatterCli, PstReportsTheModelAndItsMechanism) {
   const fs::path dir = scratch();

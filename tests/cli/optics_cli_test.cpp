@@ -48,12 +48,7 @@ fs::path write_singlet(const fs::path& dir) {
   return dir / "singlet.toml";
 }
 
-std::vector<std::string> files_in(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+using stray::test::files_in;
 
 TEST(OpticsCli, SingletMatchesTheThickLensFormulaWithEveryKey) {
   const fs::path dir = scratch();
