@@ -52,6 +52,7 @@ Surface read_surface(const toml::table& table, const std::string& file, std::siz
   const toml::node* radius = nullptr;
   const toml::node* curvature = nullptr;
   bool have_thickness = false, have_material = false, have_semi_diameter = false;
+  std::string scatter, roughness, cleanliness;  // the scatter terms, joined after the loop
   for (auto&& [k, node] : table) {
     const std::string key(k.str());
     if (key == "radius_mm") {
@@ -96,15 +97,34 @@ Surface read_surface(const toml::table& table, const std::string& file, std::siz
           r.fail(node, key, fmt::format("'{}' is not \"ar:R\" with 0 <= R < 1, or \"uncoated\"", c));
         s.coating_reflectance = reflectance;
       }
+    } else if (key == "scatter") {
+      scatter = r.text(node, key);
+      if (scatter.empty() || scatter.find_first_of(" \t") != std::string::npos)
+        r.fail(node, key, fmt::format("'{}' is not a scatter model (e.g. \"roughness:1+cl:300\", \"abg:A,B,G\", "
+                                      "\"table:FILE.csv\", \"none\")", scatter));
+    } else if (key == "roughness_nm") {
+      const double v = r.finite(node, key);
+      if (!(v > 0.0 && v <= 100.0)) r.fail(node, key, fmt::format("{} nm rms is outside (0, 100]", v));
+      roughness = fmt::format("roughness:{:g}", v);
+    } else if (key == "cleanliness_level") {
+      const double v = r.finite(node, key);
+      if (!(v >= 1.0 && v <= 1000.0)) r.fail(node, key, fmt::format("{} is outside the IEST-STD-CC1246E levels [1, 1000]", v));
+      cleanliness = fmt::format("cl:{:g}", v);
     } else if (key == "stop") {
       auto b = node.as_boolean();
       if (!b) r.fail(node, key, "expected true or false");
       s.is_stop = b->get();
     } else {
       r.fail(node, key, "unknown key (known: radius_mm, curvature_per_mm, conic, thickness_mm, material, "
-                        "semi_diameter_mm, coating, stop)");
+                        "semi_diameter_mm, coating, stop, scatter, roughness_nm, cleanliness_level)");
     }
   }
+  // `none` states no scatter (overriding a run-wide default); the shorthand keys add their terms.
+  if (scatter == "none" && (!roughness.empty() || !cleanliness.empty()))
+    throw_input_error("{}: surface {}: scatter = \"none\" with roughness_nm or cleanliness_level", where(file, table), number);
+  for (const std::string* term : {&scatter, &roughness, &cleanliness})
+    if (!term->empty()) s.scatter += (s.scatter.empty() ? "" : "+") + *term;
+  if (!s.scatter.empty()) s.scatter_context = fmt::format("{}: surface {} scatter", where(file, table), number);
   if (radius && curvature) r.fail(*curvature, "curvature_per_mm", "give radius_mm or curvature_per_mm, not both");
   const std::string at = where(file, table);
   if (!have_thickness) throw_input_error("{}: surface {}: key 'thickness_mm' is required", at, number);

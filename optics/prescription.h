@@ -41,6 +41,11 @@ struct Surface {
   std::optional<double> semi_diameter_m;      // the clear aperture; unknown when a file gives none
   std::optional<double> coating_reflectance;  // an AR coating's reflectance; none: uncoated Fresnel
   bool is_stop = false;
+  // The surface's scatter model as the lens file states it (raytrace/surface_scatter.h parses it):
+  // a sum of lens-scatter terms joined by '+' (roughness:SIGMA_NM, cl:LEVEL, abg:A,B,G,
+  // table:FILE.csv); empty: none stated (a run-wide default may apply).
+  std::string scatter;
+  std::string scatter_context;  // where it was stated, for errors ("lens.toml:12: surface 1 scatter")
 
   // Sag z(r) [m]; NaN beyond the conic's domain (1 − (1 + k) c² r² < 0).
   double sag_m(double r_m) const;

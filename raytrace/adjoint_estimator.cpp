@@ -82,7 +82,10 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   // Through a traced lens the forward pass also takes every path whose first scatter is reached
   // through the optics (refracted or reflected on the way: a shadow ray from such a vertex meets a
   // lens surface, so the adjoint cannot connect it), with next-event estimation; paths whose first
-  // scatter is lit directly are left to the adjoint. The two sets are disjoint and complete.
+  // scatter is lit directly are left to the adjoint. The two sets are disjoint and complete. A lens
+  // with surface scatter: the forward pass also takes every path that scatters at a lens surface
+  // (such a vertex is seen by no shadow ray either), following directly lit light for it, and the
+  // adjoint's chains pass only the surfaces' specular fractions (raytrace/lens_path.cpp).
   PstOptions direct_options = options;
   direct_options.progress = nullptr;
   if (receiver.traced()) {
@@ -154,8 +157,11 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
           Hit hit;
           if (traced) {
             // Through the lens's specular chain (refraction, Fresnel, detector reflection).
-            const ChainEnd end = follow_optics(problem, ray, rng, reflected);
+            // Surfaces with scatter pass their specular fraction: light that scatters at a lens
+            // surface is the forward pass's (below).
+            const ChainEnd end = follow_optics(problem, ray, rng, reflected, true);
             if (end.kind != ChainEnd::Kind::mesh) break;
+            throughput *= end.weight;
             hit = end.hit;
           } else {
             hit = scene.intersect(ray);

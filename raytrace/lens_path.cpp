@@ -30,6 +30,7 @@
 // K = 0 is the pure roulette.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "core/units.h"
@@ -49,11 +50,50 @@ namespace {
 // `throughput` × (1 − R), and `branch(reflected_ray, throughput·R, progress)` is told of the
 // reflected part (progress: the chain's record after this event). R = 1 (total internal reflection,
 // a fully reflecting coating or detector) reflects and R = 0 transmits, both without a draw.
+//
+// Surface scatter (raytrace/surface_scatter.h), on the side (transmitted or reflected) each part
+// leaves on. `hooks` is null for the specular chain: the side's throughput × its specular fraction.
+// Otherwise (trace_lens_path's own chains) `hooks->aim(side, part, point, throughput)` makes the
+// next-event estimate of the side's scatter first, then a roulette: with probability TIS the light
+// scatters (the chain ends as Kind::surface_scatter; a reflected part split off is handed to
+// `branch` with a progress of that kind), else it goes on with throughput × specular/(1 − TIS), the
+// rest booked in `absorbed`. Power is conserved path by path.
+struct ChainHooks {
+  std::function<void(const ScatterSide&, int part, const Eigen::Vector3d& point, double throughput)> aim;
+};
+
 template <class Branch>
 void follow_chain(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected, ChainEnd& end, bool split,
-                  double& throughput, Branch&& branch) {
+                  double& throughput, Branch&& branch, const ChainHooks* hooks = nullptr, double* absorbed = nullptr,
+                  bool adjoint = false) {
   const Scene& scene = *problem.scene;
   const Receiver& receiver = problem.receiver;
+  // The scatter of `surface` on the side leaving along d_out with throughput t; true: it scattered
+  // (`side` filled).
+  auto scatter = [&](const OpticalSurface& surface, int part, const Eigen::Vector3d& p, const Eigen::Vector3d& d_in,
+                     const Eigen::Vector3d& d_out, bool side_reflected, double& t, ScatterSide& side) {
+    if (!surface.scatter) return false;
+    side = adjoint ? scatter_side(surface, p, -d_out, -d_in, side_reflected)
+                   : scatter_side(surface, p, d_in, d_out, side_reflected);
+    if (!hooks) {
+      t *= side.specular;
+      return false;
+    }
+    hooks->aim(side, part, p, t);
+    const double tis = side.in.tis;
+    if (rng.uniform() < tis) return true;
+    const double keep = tis < 1.0 ? side.specular / (1.0 - tis) : 0.0;
+    if (absorbed) *absorbed += t * (1.0 - keep);
+    t *= keep;
+    return false;
+  };
+  auto end_scattered = [&](const Hit& hit, const Eigen::Vector3d& p, const ScatterSide& side) {
+    ++end.events;
+    end.kind = ChainEnd::Kind::surface_scatter;
+    end.hit = hit;
+    end.point = p;
+    end.side = side;
+  };
   for (;; ++end.events) {
     const int events = end.events;
     const Hit hit = scene.intersect(ray);
@@ -101,35 +141,49 @@ void follow_chain(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected
       return;
     }
     const double coating = surface->reflectance.value_or(-1.0);
+    const Eigen::Vector3d d_in = ray.direction;
+    ScatterSide side;
     if (!split) {
       const InterfaceEvent e = sample_interface(ray.direction, hit.normal, surface->index_above, surface->index_below,
                                                 coating, rng);
       reflected = reflected || e.reflected;
       ray = Ray{p, e.direction, kOpticalTnearM};
+      if (scatter(*surface, hit.part, p, d_in, e.direction, e.reflected, throughput, side)) return end_scattered(hit, p, side);
       continue;
     }
     const InterfaceFork f = fork_interface(ray.direction, hit.normal, surface->index_above, surface->index_below, coating);
     if (f.total_internal || f.reflectance >= 1.0) {
       reflected = true;
       ray = Ray{p, f.reflected, kOpticalTnearM};
+      if (scatter(*surface, hit.part, p, d_in, f.reflected, true, throughput, side)) return end_scattered(hit, p, side);
       continue;
     }
     if (f.reflectance > 0.0) {
       ChainEnd progress = end;
       ++progress.events;
-      branch(Ray{p, f.reflected, kOpticalTnearM}, throughput * f.reflectance, progress);
+      double t = throughput * f.reflectance;
+      if (scatter(*surface, hit.part, p, d_in, f.reflected, true, t, side)) {
+        progress.kind = ChainEnd::Kind::surface_scatter;
+        progress.hit = hit;
+        progress.point = p;
+        progress.side = side;
+      }
+      branch(Ray{p, f.reflected, kOpticalTnearM}, t, progress);
       throughput *= 1.0 - f.reflectance;
     }
     ray = Ray{p, f.transmitted, kOpticalTnearM};
+    if (scatter(*surface, hit.part, p, d_in, f.transmitted, false, throughput, side)) return end_scattered(hit, p, side);
   }
 }
 
 }  // namespace
 
-ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected) {
+ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected, bool adjoint) {
   ChainEnd end;
   double throughput = 1.0;
-  follow_chain(problem, ray, rng, reflected, end, false, throughput, [](const Ray&, double, const ChainEnd&) {});
+  follow_chain(problem, ray, rng, reflected, end, false, throughput, [](const Ray&, double, const ChainEnd&) {},
+               nullptr, nullptr, adjoint);
+  end.weight = throughput;
   return end;
 }
 
@@ -232,13 +286,24 @@ struct PathBranch {
   int last_part = -1;
   int reflections = 0;  // partial reflections taken by splitting (order 0)
   bool reflected = false, optics_scatter = false;
-  bool after_diffuse = false;   // the chain starts at a non-specular vertex
+  bool after_diffuse = false;   // the chain starts at a non-specular mesh vertex
   bool through_optics = false;  // an optical event happened before the first scatter
+  // The adjoint's forward pass: the first scatter was lit directly, so only light that scatters at
+  // a lens surface later is this pass's (the rest is the adjoint's); surface_scattered: it has.
+  bool adjoint_owned = false, surface_scattered = false;
+  bool at_vertex = false;       // the branch starts with chain's surface-scatter vertex (split off)
+  int prev_surface = -1;        // the chain starts at a scatter on this optical surface's part
   double prev_pdf = 0.0;
   Eigen::Vector3d prev_vertex = Eigen::Vector3d::Zero();
   ChainEnd chain;                   // the chain's progress (a default one: a new chain from ray)
   Eigen::Vector3d first_direction;  // the chain's first direction (MIS)
 };
+
+bool lens_scatters(const Scene& scene) {
+  for (std::size_t part = scene.mesh_part_count(); part < scene.part_count(); ++part)
+    if (scene.optical(static_cast<int>(part))->scatter) return true;
+  return false;
+}
 
 }  // namespace
 
@@ -266,23 +331,57 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
   b.ray = ray;
   b.prev_vertex = ray.origin_m;
   tally.energy.injected += 1.0;
+  // Lens-surface scatter: where the adjoint's forward pass also follows directly lit light.
+  const bool scattering_lens = lens_scatters(scene);
+  // Light the adjoint scores itself does not score here (PathBranch::adjoint_owned).
+  auto owned = [&] { return !b.adjoint_owned || b.surface_scattered; };
+
+  // Next-event estimation of a lens surface's scatter (surface_scatter.h): a direction aimed at the
+  // mask through the rest of the lens, its specular chain traced; the balance heuristic against the
+  // scatter roulette's own density q_B = TIS·pdf = f cos θ (the continuation sampled by the lobe).
+  ChainHooks hooks;
+  hooks.aim = [&](const ScatterSide& side, int part, const Eigen::Vector3d& p, double t) {
+    const OpticalSurface& surface = *scene.optical(part);
+    if (!c.nee || b.order + 1 > c.options.max_order || !aims_at_field(surface)) return;
+    const FieldLink link = sample_field(surface, receiver.mask(), p, rng);
+    if (!link.valid) return;
+    const Eigen::Vector3d local = side.frame.to_local(link.direction);
+    if (!(local.z() < 0)) return;
+    const double q = side.model->eval(side.in, local) * -local.z();
+    if (!(q > 0)) return;
+    Ray connection{p, link.direction, kOpticalTnearM};
+    bool connection_reflected = b.reflected;
+    const ChainEnd e = follow_optics(c.problem, connection, rng, connection_reflected);
+    if (e.kind != ChainEnd::Kind::detector || !e.on_mask) return;
+    const double mis_weight = c.mis ? link.pdf_sr / (link.pdf_sr + q) : 1.0;
+    add(t * q / link.pdf_sr * e.weight * mis_weight, b.order + 1, part, Mechanism::optics_scatter, e.point);
+  };
   for (;;) {
     while (true) {
-      if (b.chain.events == 0) b.first_direction = b.ray.direction;
-      // Order-0 light splits at partial reflections until it has taken max_ghost_order of them.
-      const bool split = b.order == 0 && b.reflections < c.options.max_ghost_order;
-      auto branch = [&](const Ray& reflected_ray, double throughput, const ChainEnd& progress) {
-        PathBranch r = b;
-        r.ray = reflected_ray;
-        r.throughput = throughput;
-        r.reflections = b.reflections + 1;
-        r.reflected = true;
-        r.chain = progress;
-        pending.push_back(std::move(r));
-      };
-      follow_chain(c.problem, b.ray, rng, b.reflected, b.chain, split, b.throughput, branch);
-      const ChainEnd end = b.chain;
+      ChainEnd end;
+      double chain_absorbed = 0.0;
+      if (b.at_vertex) {  // split off at a surface where it scattered
+        end = b.chain;
+        b.at_vertex = false;
+      } else {
+        if (b.chain.events == 0) b.first_direction = b.ray.direction;
+        // Order-0 light splits at partial reflections until it has taken max_ghost_order of them.
+        const bool split = b.order == 0 && b.reflections < c.options.max_ghost_order;
+        auto branch = [&](const Ray& reflected_ray, double throughput, const ChainEnd& progress) {
+          PathBranch r = b;
+          r.ray = reflected_ray;
+          r.throughput = throughput;
+          r.reflections = b.reflections + 1;
+          r.reflected = true;
+          r.chain = progress;
+          r.at_vertex = progress.kind == ChainEnd::Kind::surface_scatter;
+          pending.push_back(std::move(r));
+        };
+        follow_chain(c.problem, b.ray, rng, b.reflected, b.chain, split, b.throughput, branch, &hooks, &chain_absorbed);
+        end = b.chain;
+      }
       b.chain = ChainEnd{};  // the next chain (after a scatter) starts afresh
+      tally.energy.absorbed += chain_absorbed;
       double throughput = b.throughput;
       if (end.kind == ChainEnd::Kind::escaped) {
         tally.energy.escaped += throughput;
@@ -298,7 +397,12 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           break;
         }
         tally.energy.received += throughput;
-        double weight = 1.0;
+        double weight = owned() ? 1.0 : 0.0;
+        if (b.prev_surface >= 0 && c.nee) {
+          // The same light as the surface scatter's aimed connection?
+          const double p_nee = field_pdf(*scene.optical(b.prev_surface), receiver.mask(), b.prev_vertex, b.first_direction);
+          if (p_nee > 0.0) weight = c.mis ? b.prev_pdf / (b.prev_pdf + p_nee) : 0.0;
+        }
         if (b.after_diffuse && c.nee) {
           // The same light as a next-event connection of the previous vertex (window or detector)?
           double p_nee = 0.0;
@@ -312,13 +416,44 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           add(throughput * weight, b.order, b.last_part, mechanism_of(b.order, b.reflected, b.optics_scatter), end.point);
         break;
       }
+      if (end.kind == ChainEnd::Kind::surface_scatter) {
+        // A scatter at a lens surface (the roulette of follow_chain chose it, weight unchanged): a
+        // direction from the side's lobe, the chain goes on from the surface.
+        if (b.order == c.options.max_order) {
+          tally.energy.truncated += throughput;
+          break;
+        }
+        if (b.order == 0 && c.options.max_ghost_order > 0 && b.throughput < 1.0) {  // as at a mesh vertex below
+          if (rng.uniform() >= b.throughput) {
+            tally.energy.roulette -= b.throughput;
+            break;
+          }
+          tally.energy.roulette += 1.0 - b.throughput;
+          b.throughput = 1.0;
+        }
+        const LensScatter::Sample s = end.side.model->sample(end.side.in, rng);
+        if (!s.valid) {
+          tally.energy.absorbed += b.throughput;
+          break;
+        }
+        ++b.order;
+        b.last_part = end.hit.part;
+        b.optics_scatter = b.surface_scattered = b.through_optics = true;
+        b.after_diffuse = false;
+        b.prev_surface = end.hit.part;
+        b.prev_pdf = end.side.in.tis * s.pdf_sr;  // q_B = f cos θ: the roulette's chance times the lobe's density
+        b.prev_vertex = end.point;
+        b.ray = Ray{end.point, end.side.frame.to_world(s.direction).normalized(), kOpticalTnearM};
+        continue;
+      }
       const Hit& hit = end.hit;
       b.through_optics = b.through_optics || end.events > 0;
-      if (b.order == c.options.max_order ||
-          (b.order == 0 && !b.through_optics && c.options.first_scatter_through_optics_only)) {
+      const bool directly_lit = b.order == 0 && !b.through_optics && c.options.first_scatter_through_optics_only;
+      if (b.order == c.options.max_order || (directly_lit && !scattering_lens)) {
         tally.energy.truncated += throughput;
         break;
       }
+      if (directly_lit) b.adjoint_owned = true;
       // Order-0 light that splitting has weighted (throughput < 1: T^k, or R·… on a reflected branch)
       // meets its first scatter: a roulette with survival q = throughput brings it back to weight 1,
       // so the branches of one source path carry on as one path on average (Σ throughputs = 1)
@@ -358,9 +493,9 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
             // Unoccluded: the chain's first hit is the entrance at the sampled point.
             const bool reached = e.first_part == entrance_part(scene) &&
                                  std::abs(e.first_distance_m - link.distance_m) <= 1e-6 * link.distance_m + scene.offset_m();
-            if (reached && e.kind == ChainEnd::Kind::detector && e.on_mask) {
+            if (reached && e.kind == ChainEnd::Kind::detector && e.on_mask && owned()) {
               const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
-              add(throughput * f * wo.z() * link.factor * mis_weight, b.order, hit.part,
+              add(throughput * f * wo.z() * link.factor * e.weight * mis_weight, b.order, hit.part,
                   mechanism_of(b.order, connection_reflected, b.optics_scatter), e.point);
             }
           }
@@ -376,7 +511,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           if (f > 0) {
             Ray shadow{scene.leave_surface(p, n, link.direction), link.direction};
             shadow.tfar_m = link.distance_m * (1.0 - 1e-9) - scene.offset_m();
-            if (!scene.occluded(shadow)) {
+            if (!scene.occluded(shadow) && owned()) {
               const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
               add(throughput * f * wo.z() * link.factor * (1.0 - receiver.lens().detector_reflectance) * mis_weight,
                   b.order, hit.part, mechanism_of(b.order, b.reflected, b.optics_scatter), link.target);
@@ -393,6 +528,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
       tally.energy.absorbed += throughput * (1.0 - s.weight);
       b.throughput *= s.weight;
       b.after_diffuse = !s.specular;
+      b.prev_surface = -1;
       b.prev_pdf = s.pdf_sr;
       b.prev_vertex = p;
       if (c.options.russian_roulette && b.throughput < c.options.roulette_threshold) {

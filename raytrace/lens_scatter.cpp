@@ -121,7 +121,7 @@ RadialLobe LensScatter::read_table(std::istream& in, const std::string& file) {
 namespace {
 
 LensScatter::Term parse_term(std::string_view text, std::string_view context, double wavelength_m,
-                             const std::filesystem::path& base_dir) {
+                             const std::filesystem::path& base_dir, const LensScatter::ParseOptions& options) {
   const std::size_t colon = text.find(':');
   const std::string_view name = text.substr(0, colon);
   const std::string_view params = colon == std::string_view::npos ? std::string_view{} : text.substr(colon + 1);
@@ -137,6 +137,8 @@ LensScatter::Term parse_term(std::string_view text, std::string_view context, do
     return v;
   };
   auto surfaces = [&](const std::vector<double>& v, std::size_t at) {
+    if (options.one_surface && v.size() > at && v[at] != 1.0)
+      throw_input_error("{}: SURFACES must be 1 on a lens surface (each surface states its own scatter), got {}", where, v[at]);
     const double n = v.size() > at ? v[at] : 1.0;
     if (!(n >= 1 && n <= 100 && n == std::floor(n)))
       throw_input_error("{}: SURFACES must be a whole number in [1, 100] (got {})", where, n);
@@ -172,13 +174,15 @@ LensScatter::Term parse_term(std::string_view text, std::string_view context, do
     const double l = v.size() > 2 ? v[2] : 0.01, s = v.size() > 3 ? v[3] : -2.0;
     if (!(l > 1e-6 && l <= 1)) throw_input_error("{}: Harvey L must be in (1e-6, 1] (got {})", where, l);
     if (!(s < 0 && s >= -4)) throw_input_error("{}: Harvey S must be in [-4, 0) (got {})", where, s);
-    double n = 0.0;
-    try {
-      n = optics::GlassCatalog::standard().index("N-BK7", wavelength_m);
-    } catch (const InputError& e) {
-      throw_input_error("{}: the N-BK7 index at {:g} nm: {}", where, wavelength_m * 1e9, e.what());
+    double step = options.index_step;
+    if (!(step > 0)) {
+      try {
+        step = optics::GlassCatalog::standard().index("N-BK7", wavelength_m) - 1.0;
+      } catch (const InputError& e) {
+        throw_input_error("{}: the N-BK7 index at {:g} nm: {}", where, wavelength_m * 1e9, e.what());
+      }
     }
-    const double x = 2 * kPi * (n - 1) * sigma_m / wavelength_m;
+    const double x = 2 * kPi * step * sigma_m / wavelength_m;
     t.kind = LensScatter::TermKind::roughness;
     t.tis_normal = t.surfaces * x * x;
     const Shape& shape = analytic_shape(fmt::format("harvey:{:a},{:a}", l, s), [&] {
@@ -222,7 +226,7 @@ double LensScatter::Term::total(double theta_i_rad) const {
 }
 
 LensScatter LensScatter::parse(std::string_view text, std::string_view context, double wavelength_m,
-                               const std::filesystem::path& base_dir) {
+                               const std::filesystem::path& base_dir, const ParseOptions& options) {
   LensScatter s;
   if (text == "none") return s;
   if (!(wavelength_m > 0 && std::isfinite(wavelength_m)))
@@ -236,7 +240,7 @@ LensScatter LensScatter::parse(std::string_view text, std::string_view context, 
     for (const Term& t : s.terms_)
       if (t.description == piece)
         throw_input_error("{}: term '{}' appears twice in '{}' (write SURFACES instead, e.g. cl:300,2)", context, piece, text);
-    s.terms_.push_back(parse_term(piece, context, wavelength_m, base_dir));
+    s.terms_.push_back(parse_term(piece, context, wavelength_m, base_dir, options));
     if (plus == std::string_view::npos) break;
     begin = plus + 1;
   }
@@ -262,6 +266,12 @@ double LensScatter::tis(const Eigen::Vector3d& d_in) const {
   return sum;
 }
 
+double LensScatter::absorbed() const {
+  double sum = 0.0;
+  for (const Term& t : terms_) sum += t.absorbed;
+  return sum;
+}
+
 double LensScatter::specular_transmittance(const Eigen::Vector3d& d_in) const {
   if (terms_.empty()) return 1.0;
   const double th = incidence(d_in);
@@ -283,14 +293,18 @@ double LensScatter::pdf(const Incident& in, const Eigen::Vector3d& d_out) const 
   return eval(in, d_out) * (-d_out.z()) / in.tis;
 }
 
-LensScatter::Incident LensScatter::incident(const Eigen::Vector3d& d_in) const {
+LensScatter::Incident LensScatter::incident(const Eigen::Vector3d& d_in) const { return incident(d_in, incidence(d_in)); }
+
+LensScatter::Incident LensScatter::incident(const Eigen::Vector3d& d_center, double theta_tis_rad) const {
   Incident in;
-  in.beta = beta_of(d_in);
-  in.theta_rad = incidence(d_in);
+  in.beta = beta_of(d_center);
+  in.theta_rad = incidence(d_center);
   for (std::size_t i = 0; i < terms_.size(); ++i) {
     const Term& t = terms_[i];
     const double z = t.lobe_disk(in.theta_rad);
-    in.total[i] = t.total(in.theta_rad);
+    // abg and table: the BSDF as given about its centre; roughness: the TIS at the incidence.
+    const bool as_given = t.kind == TermKind::abg || t.kind == TermKind::table;
+    in.total[i] = as_given ? z : t.total(theta_tis_rad);
     in.scale[i] = z > 0 ? in.total[i] / z : 0.0;
     in.tis += in.total[i];
   }

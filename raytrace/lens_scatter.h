@@ -69,16 +69,31 @@ class LensScatter {
     std::array<double, kMaxTerms> total{};  // T_i(θi)
   };
   Incident incident(const Eigen::Vector3d& d_in) const;
+  // The same about the lobe centre d_center (the specular direction) with the terms' totals T_i
+  // taken at incidence theta_tis_rad: a lens surface's scatter (raytrace/surface_scatter.h), whose
+  // lobe is centred on the refracted or reflected beam while the TIS depends on the incidence.
+  Incident incident(const Eigen::Vector3d& d_center, double theta_tis_rad) const;
   // f(d_in → d_out), with each term's share in per_term[i] when given.
   double eval(const Incident& in, const Eigen::Vector3d& d_out, double* per_term = nullptr) const;
   double pdf(const Incident& in, const Eigen::Vector3d& d_out) const;  // eval·cos θ_out / TIS
   Sample sample(const Incident& in, Rng& rng) const;
 
   LensScatter() = default;  // none
+  struct ParseOptions {
+    // The roughness term's index step Δn in TIS = (2π Δn σ cos θi/λ)²; unset: n − 1 of N-BK7 at the
+    // wavelength (the lumped model's refracting surfaces).
+    double index_step = 0.0;
+    // One lens surface (raytrace/surface_scatter.h): a SURFACES parameter is refused.
+    bool one_surface = false;
+  };
   // Parse MODEL (see above). `context` names the flag or key in errors; table files are relative
   // to base_dir; the wavelength sets the roughness TIS and the particle diffraction.
   static LensScatter parse(std::string_view text, std::string_view context, double wavelength_m,
-                           const std::filesystem::path& base_dir = {});
+                           const std::filesystem::path& base_dir, const ParseOptions& options);
+  static LensScatter parse(std::string_view text, std::string_view context, double wavelength_m,
+                           const std::filesystem::path& base_dir = {}) {
+    return parse(text, context, wavelength_m, base_dir, ParseOptions{});
+  }
 
   // A measured table (the `table:` term's file): header `delta_beta,bsdf_sr` or
   // `angle_deg,bsdf_sr`, then rows; InputError naming `file`:LINE.
@@ -90,6 +105,7 @@ class LensScatter {
   const Term& term(std::size_t i) const { return terms_[i]; }
 
   double tis(const Eigen::Vector3d& d_in) const;
+  double absorbed() const;  // Σ absorbed_i: taken out of the beam unscattered (particles)
   double specular_transmittance(const Eigen::Vector3d& d_in) const;
   double eval(const Eigen::Vector3d& d_in, const Eigen::Vector3d& d_out) const;  // 1/sr
   // Solid-angle density of sample(): eval·cos θ_out / TIS(θi).

@@ -9,6 +9,7 @@
 // with both roots tested (a ray can cross a cap twice); an even asphere by Newton's method on
 // u(s) − sag(r(s)) from the conic's roots. The surface's media: index_above on its +z side (the
 // object side), index_below on its −z side; the normal_up() points to the +z side.
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -17,6 +18,8 @@
 #include "optics/prescription.h"
 
 namespace stray::raytrace {
+
+struct SurfaceScatter;  // raytrace/surface_scatter.h
 
 struct OpticalSurface {
   enum class Kind {
@@ -32,6 +35,12 @@ struct OpticalSurface {
   double index_below = 1.0;  // medium on the −z side
   // interface: an AR coating's reflectance (none: uncoated Fresnel); detector: its reflectance.
   std::optional<double> reflectance;
+  // interface: its scatter (roughness, particles, ABg, a table) on both sides; null: none.
+  std::shared_ptr<const SurfaceScatter> scatter;
+  // interface: the paraxial transfer from just below the surface to the detector plane, for light
+  // travelling down in the medium below: x_det = field_a·y + field_b_m·u (y the height on the
+  // surface, u the ray's slope); used to aim scattered light at the mask (surface_scatter.h).
+  double field_a = 0.0, field_b_m = 0.0;
 
   double z_at(double r_m) const { return vertex_z_m - shape.sag_m(r_m); }
   // Unit normal at a point of the surface, towards +z (the object side).

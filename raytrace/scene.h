@@ -52,7 +52,7 @@ struct Hit {
   double distance_m = std::numeric_limits<double>::infinity();  // along the unit direction
   int part = -1;               // index into Mesh::parts; -1: no hit
   std::uint32_t primitive = 0;  // triangle index within the part
-  Eigen::Vector3d normal;      // unit geometric normal, (v1−v0)×(v2−v0) orientation
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit geometric normal, (v1−v0)×(v2−v0) orientation
   bool valid() const { return part >= 0; }
 };
 

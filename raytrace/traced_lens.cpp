@@ -10,6 +10,7 @@
 #include "optics/lens_mechanics.h"
 #include "optics/lens_metrics.h"
 #include "optics/paraxial.h"
+#include "raytrace/surface_scatter.h"
 
 namespace stray::raytrace {
 
@@ -44,6 +45,32 @@ std::string image_plane_name(const TracedLensOptions& o) {
     case ImagePlane::distance: return fmt::format("{:g} mm", o.image_distance_m * kMToMm);
   }
   return "?";
+}
+
+bool TracedLens::scatters() const {
+  return std::any_of(surfaces.begin(), surfaces.end(), [](const OpticalSurface& s) { return s.scatter != nullptr; });
+}
+
+void set_field_transfer(std::vector<OpticalSurface>& surfaces) {
+  STRAY_CHECK(!surfaces.empty() && surfaces.back().kind == OpticalSurface::Kind::detector);
+  const std::size_t detector = surfaces.size() - 1;
+  for (std::size_t j = 0; j < detector; ++j) {
+    // (y, u) along the light (towards −z); refraction n'u' = n u − y c (n' − n).
+    auto trace = [&](double y, double u) {
+      double n = surfaces[j].index_below;
+      for (std::size_t k = j + 1; k <= detector; ++k) {
+        y += (surfaces[k - 1].vertex_z_m - surfaces[k].vertex_z_m) * u;
+        if (k == detector) break;
+        const OpticalSurface& s = surfaces[k];
+        const double n2 = s.index_below;
+        u = (n * u - y * s.shape.paraxial_curvature_per_m() * (n2 - n)) / n2;
+        n = n2;
+      }
+      return y;
+    };
+    surfaces[j].field_a = trace(1.0, 0.0);
+    surfaces[j].field_b_m = trace(0.0, 1.0);
+  }
 }
 
 TracedLens place_lens(const optics::Prescription& given_lens, const TracedLensOptions& options, double exit_radius_m) {
@@ -102,8 +129,12 @@ TracedLens place_lens(const optics::Prescription& given_lens, const TracedLensOp
   for (std::size_t i = 0; i < lens.surfaces.size(); ++i) {
     const double n_above = lens.index_before(i, wl), n_below = lens.index_after(i, wl);
     if (n_above == n_below && lens.surfaces[i].material.kind != optics::MaterialKind::glass &&
-        (i == 0 || lens.surfaces[i - 1].material.kind != optics::MaterialKind::glass))
+        (i == 0 || lens.surfaces[i - 1].material.kind != optics::MaterialKind::glass)) {
+      if (!lens.surfaces[i].scatter.empty() && lens.surfaces[i].scatter != "none")
+        throw_input_error("{}: surface {} joins air to air (a dummy or an air stop, not traced): its scatter '{}' "
+                          "cannot apply", at, i + 1, lens.surfaces[i].scatter);
       continue;  // air to air: a dummy or an air stop
+    }
     OpticalSurface s;
     s.kind = OpticalSurface::Kind::interface;
     s.name = fmt::format("lens_s{}", i + 1);
@@ -118,6 +149,16 @@ TracedLens place_lens(const optics::Prescription& given_lens, const TracedLensOp
     s.index_above = n_above;
     s.index_below = n_below;
     s.reflectance = lens.surfaces[i].coating_reflectance;
+    const optics::Surface& given = lens.surfaces[i];
+    if (!given.scatter.empty()) {
+      const std::string context = given.scatter_context.empty() ? fmt::format("{}: surface {} scatter", at, i + 1)
+                                                                : given.scatter_context;
+      s.scatter = SurfaceScatter::parse(given.scatter, context, wl, std::filesystem::path(lens.source).parent_path(),
+                                        n_above, n_below);
+    } else if (options.surface_scatter != "none") {
+      s.scatter = SurfaceScatter::parse(options.surface_scatter, fmt::format("{} (surface {})", options.surface_scatter_context, i + 1),
+                                        wl, options.surface_scatter_dir, n_above, n_below);
+    }
     double z0 = 0, z1 = 0;
     s.z_range(z0, z1);
     lowest_z = std::min(lowest_z, z0);
@@ -141,6 +182,7 @@ TracedLens place_lens(const optics::Prescription& given_lens, const TracedLensOp
   det.radius_m = t.barrel_radius_m;
   det.reflectance = options.detector_reflectance;
   t.surfaces.push_back(std::move(det));
+  set_field_transfer(t.surfaces);
 
   if (options.mechanics) {
     optics::LensPlacement place;

@@ -14,6 +14,7 @@
 // Surfaces between two equal media (air–air dummies and an air stop) are not traced (an air stop
 // is the mesh part "stop"); a cemented interface is traced out to its element's edge radius, so
 // no ray crosses from one glass into the other without meeting it.
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,11 @@ struct TracedLensOptions {
   double clearance_m = 1e-3;             // barrel inner radius beyond the largest element / exit disk
   double min_detector_radius_m = 0.0;    // the barrel and detector reach at least this far (the mask's corner)
   bool mechanics = true;                 // generate the mechanical parts (false: the user's mesh has them)
+  // The scatter of every refracting surface whose lens file states none (raytrace/surface_scatter.h):
+  // `--surface-scatter` / `[optics] surface_scatter`; tables relative to surface_scatter_dir.
+  std::string surface_scatter = "none";
+  std::string surface_scatter_context = "--surface-scatter";
+  std::filesystem::path surface_scatter_dir;
 };
 
 // "file" | "paraxial" | "best-focus" | a distance in mm; InputError naming `context` otherwise.
@@ -58,7 +64,12 @@ struct TracedLens {
 
   // The detector (the last optical surface).
   const OpticalSurface& detector() const { return surfaces.back(); }
+  bool scatters() const;  // some surface has a scatter model
 };
+
+// The paraxial transfer of every refracting surface to the detector (OpticalSurface::field_a,
+// field_b_m): y–nu traces of the rays (y, u) = (1, 0) and (0, 1) from just below the surface.
+void set_field_transfer(std::vector<OpticalSurface>& surfaces);
 
 // InputError (naming the lens file) for a lens that cannot be traced: a mirror, a non-positive EFL,
 // a detector in front of the last lens point, a reflectance outside [0, 1). A surface without a
