@@ -14,7 +14,10 @@
 //    and edges generated, materials lambertian:0.04), both with the 3° × 6° field rectangle as the
 //    mask; ratio = traced / ideal per angle and over the three (issue 14 asks ≥ 0.5);
 //  - lens_scatter: the same through the ideal lens without and with the default scenario's lumped
-//    lens scatter (roughness:1,6+cl:300); slowdown_percent over the three angles (issue 15: ≤ 30 %).
+//    lens scatter (roughness:1,6+cl:300); slowdown_percent over the three angles (issue 15: ≤ 30 %);
+//  - surface_scatter: the forward focal paths/s through the traced Double Gauss without and with
+//    scatter on each of its surfaces (roughness:1+cl:300: aimed next-event estimation at every
+//    crossing); slowdown_percent over the three angles.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -156,6 +159,33 @@ nlohmann::json lens_bench(const geometry::BaffleDesign& design, const raytrace::
   nlohmann::json j = compare_focal_rates(ideal, "ideal_paths_per_s", through_lens.problem, "traced_paths_per_s", paths, seed);
   j["lens_file"] = "assets/lenses/double_gauss_US583336-2.zmx";
   j["traced_surfaces"] = lens.lens.surfaces.size() - 1;
+  return j;
+}
+
+// Forward focal paths/s through the traced Double Gauss without and with scatter on its surfaces.
+nlohmann::json surface_scatter_bench(const geometry::BaffleDesign& design, std::uint64_t paths, std::uint64_t seed) {
+  const std::vector<raytrace::MaterialRule> rules = {raytrace::parse_material_rule("*=lambertian:0.04", "stray bench")};
+  const double r = design.spec.exit_radius_m;
+  const std::string file = std::string(STRAY_LENS_DIR) + "/double_gauss_US583336-2.zmx";
+  const char* model = "roughness:1+cl:300";
+  auto lens_for = [&](const std::string& scatter) {
+    raytrace::TracedLensOptions options;
+    options.surface_scatter = scatter;
+    auto lens = std::make_unique<study::LensSetup>(study::load_lens(file, options, r));
+    study::fit_lens_to_mask(*lens, field_rectangle(lens->lens.efl_m), r);
+    return lens;
+  };
+  const auto plain_lens = lens_for("none");
+  const auto scattering_lens = lens_for(model);
+  const study::TraceProblem plain = study::trace_problem(
+      design.mesh, rules, study::lens_receiver(*plain_lens, r, field_rectangle(plain_lens->lens.efl_m)), plain_lens.get());
+  const study::TraceProblem scattering = study::trace_problem(
+      design.mesh, rules, study::lens_receiver(*scattering_lens, r, field_rectangle(scattering_lens->lens.efl_m)),
+      scattering_lens.get());
+  nlohmann::json j = compare_focal_rates(plain.problem, "traced_paths_per_s", scattering.problem,
+                                         "surface_scatter_paths_per_s", paths, seed);
+  j["model"] = model;
+  j["slowdown_percent"] = 100 * (1 / j["ratio"].get<double>() - 1);
   return j;
 }
 
@@ -309,6 +339,8 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
   }
   log_info("bench: forward focal paths/s, ideal lens vs the traced 6-element Double Gauss");
   j["lens"] = lens_bench(design, scene, count(200'000), global.seed);
+  log_info("bench: forward focal paths/s, traced lens without and with surface scatter");
+  j["surface_scatter"] = surface_scatter_bench(design, count(100'000), global.seed);
   log_info("bench: forward focal paths/s, ideal lens without and with its lumped lens scatter");
   j["lens_scatter"] = lens_scatter_bench(scene, design.spec.exit_radius_m, count(400'000), global.seed);
   j["seconds"] = seconds_since(bench_start);
@@ -353,6 +385,13 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
                v["lens_scatter_paths_per_s"].get<double>(), v["ratio"].get<double>());
   fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f} (slowdown {:.1f} %)\n", ls["ideal_paths_per_s"].get<double>(),
              ls["lens_scatter_paths_per_s"].get<double>(), ls["ratio"].get<double>(), ls["slowdown_percent"].get<double>());
+  const auto& ss = j["surface_scatter"];
+  fmt::print("  focal forward paths/s: traced lens without vs with surface scatter {}\n", ss["model"].get<std::string>());
+  for (const auto& [angle, v] : ss["by_angle"].items())
+    fmt::print("    {:>4}°  {:12.4g}  {:12.4g}  ratio {:.3f}\n", angle, v["traced_paths_per_s"].get<double>(),
+               v["surface_scatter_paths_per_s"].get<double>(), v["ratio"].get<double>());
+  fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f} (slowdown {:.1f} %)\n", ss["traced_paths_per_s"].get<double>(),
+             ss["surface_scatter_paths_per_s"].get<double>(), ss["ratio"].get<double>(), ss["slowdown_percent"].get<double>());
 }
 
 void add_bench_command(CLI::App& parent, const GlobalOptions& global) {

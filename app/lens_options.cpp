@@ -8,7 +8,8 @@
 
 namespace stray::app {
 namespace {
-constexpr const char* kPlacementFlags[] = {"--wavelength-nm", "--image-plane", "--detector-reflectance", "--lens-gap-mm"};
+constexpr const char* kPlacementFlags[] = {"--wavelength-nm", "--image-plane", "--detector-reflectance", "--lens-gap-mm",
+                                          "--surface-scatter"};
 }  // namespace
 
 void add_lens_flags(CLI::App& cmd, LensFlags& f, const std::string& what) {
@@ -22,6 +23,11 @@ void add_lens_flags(CLI::App& cmd, LensFlags& f, const std::string& what) {
                         "abg:A,B,G (BSDF 1/sr in direction cosines), table:FILE.csv (columns delta_beta,bsdf_sr or "
                         "angle_deg,bsdf_sr), roughness:SIGMA_NM[,SURFACES[,L[,S]]] (N-BK7 surfaces, scalar TIS), "
                         "cl:LEVEL[,SURFACES] (IEST-STD-CC1246E particles), or a sum joined by '+'")
+      ->capture_default_str();
+  cmd.add_option("--surface-scatter", f.surface_scatter,
+                 "--lens: the scatter of every lens surface whose lens file states none (docs/model.md 5.5), on the "
+                 "transmitted and the reflected side: none, roughness:SIGMA_NM[,1[,L[,S]]] (TIS with the surface's own "
+                 "index step), cl:LEVEL, abg:A,B,G, table:FILE.csv, or a sum joined by '+'")
       ->capture_default_str();
   cmd.add_option("--wavelength-nm", f.wavelength_nm,
                  "--lens or --lens-scatter: wavelength, nm (glass indices and Fresnel; roughness TIS and particle diffraction)")
@@ -54,6 +60,11 @@ raytrace::TracedLensOptions lens_options(const LensFlags& o, const std::function
     base.gap_m = o.lens_gap_mm * kMmToM;
   }
   if (given("--image-plane")) raytrace::parse_image_plane(o.image_plane, "--image-plane", base);
+  if (given("--surface-scatter")) {
+    base.surface_scatter = o.surface_scatter;  // parsed (and checked) per surface by place_lens
+    base.surface_scatter_context = "--surface-scatter";
+    base.surface_scatter_dir.clear();         // table files: relative to the working directory
+  }
   return base;
 }
 
@@ -83,7 +94,8 @@ std::shared_ptr<const raytrace::LensScatter> lens_scatter_option(const LensFlags
   if (given("--lens-scatter")) {
     if (o.lens_scatter != "none" && !focal_ideal)
       throw_input_error("--lens-scatter {}: lumps the scatter of the ideal lens; it needs --receiver focal without a "
-                        "traced lens (a prescription's own surface scatter is not modelled yet)", o.lens_scatter);
+                        "traced lens (a traced lens's surfaces scatter by their lens-file keys or --surface-scatter)",
+                        o.lens_scatter);
     return std::make_shared<const raytrace::LensScatter>(
         raytrace::LensScatter::parse(o.lens_scatter, "--lens-scatter", wavelength_m));
   }

@@ -14,7 +14,7 @@
 namespace stray::app {
 
 struct LensFlags {
-  std::string lens, image_plane = "file", lens_scatter = "none";
+  std::string lens, image_plane = "file", lens_scatter = "none", surface_scatter = "none";
   double wavelength_nm = 550.0, detector_reflectance = 0.03, lens_gap_mm = 1.0;
 };
 

@@ -480,8 +480,9 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
       const Eigen::Vector3d wi = frame.to_local(-b.ray.direction);
 
       // Next-event estimation: a point of the lens's entrance surface, then that connection's own
-      // chain (a roulette: a connection never splits).
-      if (c.nee && !model.is_specular()) {
+      // chain (a roulette: a connection never splits). Not for light the adjoint scores itself: a
+      // connection's chain does not scatter at the lens surfaces.
+      if (c.nee && !model.is_specular() && owned()) {
         const EntranceLink link = sample_entrance(scene, p, rng);
         if (link.valid) {
           const Eigen::Vector3d wo = frame.to_local(link.direction);
@@ -493,7 +494,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
             // Unoccluded: the chain's first hit is the entrance at the sampled point.
             const bool reached = e.first_part == entrance_part(scene) &&
                                  std::abs(e.first_distance_m - link.distance_m) <= 1e-6 * link.distance_m + scene.offset_m();
-            if (reached && e.kind == ChainEnd::Kind::detector && e.on_mask && owned()) {
+            if (reached && e.kind == ChainEnd::Kind::detector && e.on_mask) {
               const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
               add(throughput * f * wo.z() * link.factor * e.weight * mis_weight, b.order, hit.part,
                   mechanism_of(b.order, connection_reflected, b.optics_scatter), e.point);
@@ -503,7 +504,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
       }
 
       // … and, inside the lens, a point of the mask on the detector (absorbed: 1 − R_det).
-      if (c.nee && !model.is_specular() && inside_lens(receiver, p)) {
+      if (c.nee && !model.is_specular() && owned() && inside_lens(receiver, p)) {
         const DetectorLink link = sample_detector(receiver, p, rng);
         if (link.valid) {
           const Eigen::Vector3d wo = frame.to_local(link.direction);
@@ -511,7 +512,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           if (f > 0) {
             Ray shadow{scene.leave_surface(p, n, link.direction), link.direction};
             shadow.tfar_m = link.distance_m * (1.0 - 1e-9) - scene.offset_m();
-            if (!scene.occluded(shadow) && owned()) {
+            if (!scene.occluded(shadow)) {
               const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
               add(throughput * f * wo.z() * link.factor * (1.0 - receiver.lens().detector_reflectance) * mis_weight,
                   b.order, hit.part, mechanism_of(b.order, b.reflected, b.optics_scatter), link.target);

@@ -95,6 +95,11 @@ FocalBreakdown worst_focal_breakdown(const RunSetup& s, const ChainResult& r) {
   };
   for (std::size_t m = 0; m < b.by_mechanism_w_m2.size(); ++m)
     b.by_mechanism_w_m2[m] = through(table_of(r.pst_focal, [&](const raytrace::PstPoint& p) { return p.by_mechanism[m]; }));
+  if (s.lens)  // a traced lens: each scattering surface's share (light whose last scatter was there)
+    for (const auto& surface : s.lens->lens.surfaces)
+      if (surface.scatter)
+        b.lens_terms_w_m2.emplace_back(
+            surface.name, through(table_of(r.pst_focal, [&](const raytrace::PstPoint& p) { return part_value(p, surface.name); })));
   if (s.lens_scatter)
     for (std::size_t i = 0; i < s.lens_scatter->term_count(); ++i) {
       const std::string name = "lens_scatter:" + s.lens_scatter->term(i).description;
@@ -108,7 +113,9 @@ CleanlinessLimit cleanliness_limit(const RunSetup& s, const ChainResult& r) {
   CleanlinessLimit out;
   const auto terms = particle_terms(s);
   if (terms.empty()) {
-    out.reason = s.lens ? "the traced lens has no lumped lens scatter (optics.lens_scatter applies to the ideal lens)"
+    out.reason = s.lens ? "a traced lens's particles scatter per surface, their share not separated from the surface's "
+                          "roughness, so the traced light cannot be rescaled by level (the bisection applies to the "
+                          "ideal lens's lumped cl term)"
                         : "optics.lens_scatter has no cl:LEVEL term";
     return out;
   }

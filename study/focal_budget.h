@@ -3,7 +3,8 @@
 // screen, issue 15):
 //  - worst_focal_breakdown: the albedo case with the most focal stray irradiance (albedo + Sun),
 //    split by mechanism (direct, baffle light, optics scatter, ghosts: docs/cli.md by_mechanism)
-//    and by lumped lens-scatter term, each through the same convolution as the total (the PST
+//    and by lumped lens-scatter term (a traced lens: by scattering surface, lens_sK), each through
+//    the same convolution as the total (the PST
 //    table interpolates log-linearly between samples, so the parts add up to the total only to
 //    the interpolation's curvature, ~0.1 % on the default 1° grid);
 //  - cleanliness_limit: the lowest IEST-STD-CC1246E level at which the design star stops being
@@ -32,7 +33,7 @@ struct FocalBreakdown {
   std::string where;                        // "H = 500 km, φ = 22.5°"
   double total_w_m2 = 0, total_err_w_m2 = 0;  // albedo + Sun
   std::array<double, 4> by_mechanism_w_m2{};  // raytrace::Mechanism order
-  std::vector<std::pair<std::string, double>> lens_terms_w_m2;  // "cl:300" → W/m²
+  std::vector<std::pair<std::string, double>> lens_terms_w_m2;  // "cl:300" (traced: "lens_s3") → W/m²
 };
 FocalBreakdown worst_focal_breakdown(const RunSetup& setup, const ChainResult& result);
 

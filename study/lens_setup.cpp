@@ -1,10 +1,11 @@
 #include "study/lens_setup.h"
 
-#include "core/units.h"
 #include <cmath>
 
+#include "core/units.h"
 #include "optics/lens_file.h"
 #include "raytrace/scene.h"
+#include "raytrace/surface_scatter.h"
 #include "study/pst_trace.h"
 
 namespace stray::study {
@@ -79,7 +80,22 @@ nlohmann::json traced_lens_json(const LensSetup& lens) {
           {"detector_z_mm", l.detector_z_m * kMToMm},
           {"detector_reflectance", l.options.detector_reflectance},
           {"barrel_radius_mm", l.barrel_radius_m * kMToMm},
-          {"traced_surfaces", traced}};
+          {"traced_surfaces", traced},
+          {"surface_scatter", surface_scatter_json(l)}};
+}
+
+nlohmann::json surface_scatter_json(const raytrace::TracedLens& lens) {
+  nlohmann::json out = nlohmann::json::array();
+  const Eigen::Vector3d normal(0, 0, -1);
+  for (const auto& s : lens.surfaces) {
+    if (!s.scatter) continue;
+    out.push_back({{"surface", s.name},
+                   {"model", s.scatter->description},
+                   {"tis_transmitted_normal", s.scatter->transmitted.tis(normal)},
+                   {"tis_reflected_normal", s.scatter->reflected_above.tis(normal)},
+                   {"absorbed", s.scatter->transmitted.absorbed()}});
+  }
+  return out;
 }
 
 raytrace::Receiver lens_receiver(const LensSetup& lens, double exit_radius_m, const geometry::FocalMask& mask) {

@@ -58,6 +58,10 @@ FocalScene focal_scene_with_lens(const geometry::Mesh& baffle, const LensSetup& 
 // "specular_transmittance_normal", "terms": [{"term", "tis_normal", "absorbed_normal"}]}; model "none" when null.
 nlohmann::json lens_scatter_json(const raytrace::LensScatter* scatter);
 nlohmann::json traced_lens_json(const LensSetup& lens);
+// The scatter of each traced surface that has one (raytrace/surface_scatter.h): a list of
+// {surface, model, tis_transmitted_normal, tis_reflected_normal, absorbed}, TIS at normal incidence
+// (reflected: on the object side).
+nlohmann::json surface_scatter_json(const raytrace::TracedLens& lens);
 
 // A traced problem on the baffle `mesh` with `rules` and `receiver`: through `lens`'s focal scene
 // (above) when it is set, else on `baffle_scene`, or on a scene built here from `mesh` when that is

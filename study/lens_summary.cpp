@@ -37,6 +37,8 @@ LensSummary summarize_lens(const LensSetup& setup, const geometry::FocalMask& ma
   const auto b = mask.bounds_m();
   const double reach = std::hypot(std::max(std::abs(b[0]), std::abs(b[2])), std::max(std::abs(b[1]), std::abs(b[3])));
   s.field_corner_rad = std::atan(reach / s.efl_m);
+  s.surface_scatter = surface_scatter_json(t);
+  s.scattering_surfaces = s.surface_scatter.size();
   return s;
 }
 
@@ -57,19 +59,28 @@ nlohmann::json lens_summary_json(const LensSummary& s) {
           {"detector_reflectance", s.detector_reflectance},
           {"traced_surfaces", s.traced_surfaces},
           {"mechanical_parts", s.mechanical_parts},
-          {"field_corner_deg", rad_to_deg(s.field_corner_rad)}};
+          {"field_corner_deg", rad_to_deg(s.field_corner_rad)},
+          {"surface_scatter", s.surface_scatter}};
 }
 
 std::string lens_summary_text(const LensSummary& s) {
+  std::string scatter = "no surface scatter";
+  if (s.scattering_surfaces > 0) {
+    scatter = fmt::format("surface scatter on {} of {} surfaces:", s.scattering_surfaces, s.traced_surfaces);
+    for (const auto& e : s.surface_scatter)
+      scatter += fmt::format(" {} {} (TIS {:.3g} transmitted, {:.3g} reflected at normal incidence)",
+                             e["surface"].get<std::string>(), e["model"].get<std::string>(),
+                             e["tis_transmitted_normal"].get<double>(), e["tis_reflected_normal"].get<double>());
+  }
   return fmt::format(
       "lens (traced): {} ({}), at {:.2f} nm: EFL {:.3f} mm, BFL {:.3f} mm, EPD {:.3f} mm, F/{:.2f}, track {:.2f} mm; "
       "on-axis spot RMS {:.1f} µm at the paraxial image, {:.1f} µm at best focus ({:+.3f} mm); detector at the {} image "
       "plane ({:+.3f} mm from the paraxial focus), reflectance {:g}; {} traced surfaces, {} mechanical parts; field "
-      "corner {:.2f}°",
+      "corner {:.2f}°; {}",
       s.name, s.file, s.wavelength_m * 1e9, s.efl_m * kMToMm, s.bfl_m * kMToMm, s.epd_m * kMToMm, s.f_number,
       s.total_track_m * kMToMm, s.spot_paraxial_rms_m * 1e6, s.spot_best_rms_m * 1e6, s.best_focus_shift_m * kMToMm,
       s.image_plane, s.image_defocus_m * kMToMm, s.detector_reflectance, s.traced_surfaces, s.mechanical_parts,
-      rad_to_deg(s.field_corner_rad));
+      rad_to_deg(s.field_corner_rad), scatter);
 }
 
 plot::Figure lens_summary_figure(const LensSetup& lens, const LensSummary& s) {

@@ -22,6 +22,8 @@ struct LensSummary {
   double detector_reflectance = 0.0;
   std::size_t traced_surfaces = 0, mechanical_parts = 0;
   double field_corner_rad = 0.0;  // the detector mask's farthest corner, through the EFL
+  nlohmann::json surface_scatter;  // study/lens_setup.h surface_scatter_json
+  std::size_t scattering_surfaces = 0;
 };
 
 LensSummary summarize_lens(const LensSetup& lens, const geometry::FocalMask& mask);

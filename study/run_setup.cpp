@@ -94,6 +94,9 @@ void setup_optics(RunSetup& r) {
     lens_options.wavelength_m = s.number("optics.wavelength_nm") * 1e-9;
     lens_options.detector_reflectance = s.number("optics.detector_reflectance");
     lens_options.gap_m = s.number("optics.lens_gap_mm") * kMmToM;
+    lens_options.surface_scatter = s.string("optics.surface_scatter");
+    lens_options.surface_scatter_context = "optics.surface_scatter";
+    lens_options.surface_scatter_dir = s.file().parent_path();
     at_key(s, "optics.image_plane", [&] {
       raytrace::parse_image_plane(s.string("optics.image_plane"), "optics.image_plane", lens_options);
       return 0;
@@ -103,10 +106,11 @@ void setup_optics(RunSetup& r) {
     r.focal_length_m = r.lens->lens.efl_m;  // the mask and the detector budget follow the real EFL
     if (s.given("optics.lens_scatter") && s.string("optics.lens_scatter") != "none")
       key_error(s, "optics.lens_scatter",
-                "lumps the scatter of the ideal lens (model = \"ideal\"); a traced prescription's surface scatter is "
-                "not modelled yet");
+                "lumps the scatter of the ideal lens (model = \"ideal\"); a traced lens's surfaces scatter by their "
+                "lens-file keys (scatter, roughness_nm, cleanliness_level) or optics.surface_scatter");
   } else {
-    for (const char* key : {"optics.lens_file", "optics.image_plane", "optics.detector_reflectance", "optics.lens_gap_mm"})
+    for (const char* key : {"optics.lens_file", "optics.image_plane", "optics.detector_reflectance", "optics.lens_gap_mm",
+                            "optics.surface_scatter"})
       if (s.given(key)) key_error(s, key, "applies to model = \"lens\" only (optics.model is \"ideal\")");
     const std::string model = s.string("optics.lens_scatter");
     if (s.given("optics.wavelength_nm") && model == "none")
