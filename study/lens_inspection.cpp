@@ -130,6 +130,7 @@ nlohmann::json lens_inspection_json(const LensInspection& in) {
     e["semi_diameter_mm"] = s.semi_diameter_m ? nlohmann::json(mm(*s.semi_diameter_m)) : nlohmann::json(nullptr);
     e["stop"] = s.is_stop || (i == lens.stop_index());
     if (!s.aspheric.empty()) e["aspheric"] = s.aspheric;
+    e["scatter"] = s.scatter.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.scatter);  // as the file states it
     j["surfaces"].push_back(e);
   }
   return j;
@@ -168,7 +169,8 @@ std::string lens_inspection_text(const LensInspection& in) {
     const std::string radius = s.curvature_per_m == 0.0 ? "plane" : fmt::format("{:.4f}", mm(1.0 / s.curvature_per_m));
     const std::string sd = s.semi_diameter_m ? fmt::format("{:.4f}", mm(*s.semi_diameter_m)) : "-";
     line(fmt::format("{:>4} {:>12} {:>10.4g} {:>14.4f} {:<10} {:>9.6f} {:>18}{}", i + 1, radius, s.conic, mm(s.thickness_m),
-                     s.material.name(), lens.index_after(i, in.wavelength_m), sd, i == lens.stop_index() ? "  stop" : ""));
+                     s.material.name(), lens.index_after(i, in.wavelength_m), sd,
+                     (i == lens.stop_index() ? "  stop" : "") + (s.scatter.empty() ? "" : "  scatter " + s.scatter)));
   }
   line("");
   if (!in.ghosts) {

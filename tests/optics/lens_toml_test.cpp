@@ -2,7 +2,8 @@
 // same prescription, and so the same paraxial EFL/BFL to rounding, as the Thorlabs LA1131-A .zmx it
 // copies (R = 1/0.03883495… mm = 25.75 mm, 5.34 mm thick, Ø 25.4 mm). Every unknown key or bad value
 // is refused naming FILE:LINE and the key; the format's defaults (550 nm, stop on the first surface,
-// conic 0, uncoated) hold.
+// conic 0, uncoated, no scatter) hold; a surface's scatter, roughness_nm and cleanliness_level keys
+// join into one model in that order, with the place they were stated for later errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -96,6 +97,34 @@ coating = "uncoated"
   EXPECT_EQ(p.surfaces[1].curvature_per_m, 0.0);  // no radius: a plane
 }
 
+TEST(LensToml, ScatterKeysJoinIntoOneModel) {
+  const Prescription p = parse_lens_toml(R"([[surface]]
+radius_mm = 50
+thickness_mm = 4
+material = "N-BK7"
+semi_diameter_mm = 10
+scatter = "abg:1e-4,1e-3,2"
+roughness_nm = 1.5
+cleanliness_level = 300
+[[surface]]
+thickness_mm = 90
+material = "air"
+semi_diameter_mm = 10
+roughness_nm = 0.8
+[[surface]]
+thickness_mm = 1
+material = "air"
+semi_diameter_mm = 10
+scatter = "none"
+)", "lens.toml");
+  EXPECT_EQ(p.surfaces[0].scatter, "abg:1e-4,1e-3,2+roughness:1.5+cl:300");
+  EXPECT_EQ(p.surfaces[0].scatter_context, "lens.toml:1: surface 1 scatter");
+  EXPECT_EQ(p.surfaces[1].scatter, "roughness:0.8");
+  EXPECT_EQ(p.surfaces[2].scatter, "none");
+  const Prescription plain = parse_lens_toml(kSinglet, "lens.toml");
+  EXPECT_TRUE(plain.surfaces[0].scatter.empty());
+}
+
 TEST(LensToml, ErrorsNameLineAndKey) {
   const std::string head = "wavelength_nm = 550\n[[surface]]\n";  // the surface's keys start on line 3
   const std::string rest = "thickness_mm = 4\nmaterial = \"N-BK7\"\nsemi_diameter_mm = 12.7\n";
@@ -119,6 +148,12 @@ TEST(LensToml, ErrorsNameLineAndKey) {
       {head + "material = \"N-BK7\"\nsemi_diameter_mm = 12.7\n", "lens.toml:2: surface 1: key 'thickness_mm' is required"},
       {head + rest + "stop = true\n[[surface]]\n" + rest + "stop = true\n",
        "lens.toml:7: surface 2: key 'stop': a second stop"},
+      {head + rest + "roughness_nm = 0\n", "lens.toml:6: surface 1: key 'roughness_nm': 0 nm rms is outside (0, 100]"},
+      {head + rest + "cleanliness_level = 2000\n",
+       "lens.toml:6: surface 1: key 'cleanliness_level': 2000 is outside the IEST-STD-CC1246E levels [1, 1000]"},
+      {head + rest + "scatter = \"cl 300\"\n", "lens.toml:6: surface 1: key 'scatter': 'cl 300' is not a scatter model"},
+      {head + rest + "scatter = 3\n", "lens.toml:6: surface 1: key 'scatter': expected a string"},
+      {head + rest + "scatter = \"none\"\nroughness_nm = 1\n", "surface 1: scatter = \"none\" with roughness_nm"},
       {"wavelength = 550\n", "lens.toml:1: unknown key 'wavelength'"},
       {"wavelength_nm = -5\n", "lens.toml:1: key 'wavelength_nm': expected a positive number"},
       {"name = \"x\"\n", "lens.toml: no [[surface]] tables"},
