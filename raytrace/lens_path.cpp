@@ -29,6 +29,7 @@
 // it exactly), and the path's score is the sum over its branches (one add_path per source path).
 // K = 0 is the pure roulette.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -347,14 +348,20 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     if (!link.valid) return;
     const Eigen::Vector3d local = side.frame.to_local(link.direction);
     if (!(local.z() < 0)) return;
-    const double q = side.model->eval(side.in, local) * -local.z();
+    std::array<double, LensScatter::kMaxTerms> per_term{};
+    const double f = side.model->eval(side.in, local, per_term.data());
+    const double q = f * -local.z();
     if (!(q > 0)) return;
     Ray connection{p, link.direction, kOpticalTnearM};
     bool connection_reflected = b.reflected;
     const ChainEnd e = follow_optics(c.problem, connection, rng, connection_reflected);
     if (e.kind != ChainEnd::Kind::detector || !e.on_mask) return;
     const double mis_weight = c.mis ? link.pdf_sr / (link.pdf_sr + q) : 1.0;
-    add(t * q / link.pdf_sr * e.weight * mis_weight, b.order + 1, part, Mechanism::optics_scatter, e.point);
+    const double value = t * q / link.pdf_sr * e.weight * mis_weight;
+    for (std::size_t i = 0; i < side.model->term_count(); ++i)  // each term in its own tally part
+      if (per_term[i] > 0)
+        add(value * per_term[i] / f, b.order + 1, static_cast<int>(c.problem.surface_term_part(part, i)),
+            Mechanism::optics_scatter, e.point);
   };
   for (;;) {
     while (true) {
@@ -437,7 +444,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           break;
         }
         ++b.order;
-        b.last_part = end.hit.part;
+        b.last_part = static_cast<int>(c.problem.surface_term_part(end.hit.part, s.term));
         b.optics_scatter = b.surface_scattered = b.through_optics = true;
         b.after_diffuse = false;
         b.prev_surface = end.hit.part;

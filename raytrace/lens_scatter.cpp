@@ -342,6 +342,7 @@ LensScatter::Sample LensScatter::sample(const Incident& in, Rng& rng) const {
   if (!terms_[pick].lobe.sample(in.beta, rng, beta)) return s;
   s.direction = down_of(beta);
   if (!(s.direction.z() < 0)) return s;
+  s.term = pick;
   s.pdf_sr = pdf(in, s.direction);
   s.valid = s.pdf_sr > 0;
   return s;

@@ -56,6 +56,7 @@ class LensScatter {
   struct Sample {
     Eigen::Vector3d direction = Eigen::Vector3d::Zero();
     double pdf_sr = 0.0;
+    std::size_t term = 0;  // the term it was drawn from
     bool valid = false;
   };
 

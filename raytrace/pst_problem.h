@@ -17,6 +17,7 @@
 #include "raytrace/receiver.h"
 #include "raytrace/scatter_model.h"
 #include "raytrace/scene.h"
+#include "raytrace/surface_scatter.h"
 
 namespace stray::raytrace {
 
@@ -29,18 +30,38 @@ struct PstProblem {
   std::size_t first_lens_part = std::numeric_limits<std::size_t>::max();
 
   // Tallies' parts: the scene's, then one per term of the receiver's lumped lens scatter
-  // ("lens_scatter:TERM", raytrace/lens_scatter.h), where a score scattered there last is counted.
-  std::size_t tally_part_count() const {
-    const LensScatter* s = receiver.lens_scatter();
-    return scene->part_count() + (s ? s->term_count() : 0);
-  }
+  // ("lens_scatter:TERM", raytrace/lens_scatter.h), then one per term of each traced surface's
+  // scatter ("lens_s3:cl:300", raytrace/surface_scatter.h), where a score scattered there last is
+  // counted (an optical surface's own part never scores).
+  std::size_t tally_part_count() const { return surface_term_part(static_cast<int>(scene->part_count()), 0); }
   std::vector<std::string> tally_part_names() const {
     std::vector<std::string> names = scene->part_names();
     if (const LensScatter* s = receiver.lens_scatter())
       for (std::size_t i = 0; i < s->term_count(); ++i) names.push_back("lens_scatter:" + s->term(i).description);
+    for (std::size_t p = scene->mesh_part_count(); p < scene->part_count(); ++p)
+      if (const SurfaceScatter* s = surface_scatter(static_cast<int>(p)))
+        for (std::size_t i = 0; i < s->transmitted.term_count(); ++i)
+          names.push_back(scene->part_name(static_cast<int>(p)) + ":" + s->transmitted.term(i).description);
     return names;
   }
   std::size_t lens_scatter_part(std::size_t term) const { return scene->part_count() + term; }
+  // The tally part of term `term` of the scatter of optical surface `part`.
+  std::size_t surface_term_part(int part, std::size_t term) const {
+    std::size_t k = surface_terms_begin();
+    for (int p = static_cast<int>(scene->mesh_part_count()); p < part; ++p)
+      if (const SurfaceScatter* s = surface_scatter(p)) k += s->transmitted.term_count();
+    return k + term;
+  }
+
+ private:
+  const SurfaceScatter* surface_scatter(int part) const {
+    const OpticalSurface* o = scene->optical(part);
+    return o ? o->scatter.get() : nullptr;
+  }
+  std::size_t surface_terms_begin() const {
+    const LensScatter* s = receiver.lens_scatter();
+    return scene->part_count() + (s ? s->term_count() : 0);
+  }
 };
 
 enum class PstMethod {

@@ -16,8 +16,10 @@ constexpr double kMinFieldB = 1e-6;  // m
 
 std::shared_ptr<const SurfaceScatter> SurfaceScatter::parse(std::string_view text, std::string_view context,
                                                             double wavelength_m, const std::filesystem::path& base_dir,
-                                                            double index_above, double index_below) {
+                                                            double index_above, double index_below, bool cemented) {
   if (text == "none") return nullptr;
+  if (cemented && without_particles(text) != text)
+    throw_input_error("{}: '{}': particles (cl:LEVEL) cannot sit in a cemented interface", context, text);
   auto s = std::make_shared<SurfaceScatter>();
   s->description = std::string(text);
   LensScatter::ParseOptions o;
@@ -31,6 +33,18 @@ std::shared_ptr<const SurfaceScatter> SurfaceScatter::parse(std::string_view tex
   o.index_step = 2.0 * index_below;
   s->reflected_below = LensScatter::parse(text, context, wavelength_m, base_dir, o);
   return s;
+}
+
+std::string SurfaceScatter::without_particles(std::string_view text) {
+  std::string out;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t plus = std::min(text.find('+', begin), text.size());
+    const std::string_view piece = text.substr(begin, plus - begin);
+    if (piece.substr(0, 3) != "cl:") out += (out.empty() ? "" : "+") + std::string(piece);
+    begin = plus + 1;
+  }
+  return out.empty() ? "none" : out;
 }
 
 ScatterSide scatter_side(const OpticalSurface& surface, const Eigen::Vector3d& point, const Eigen::Vector3d& d_in,

@@ -35,9 +35,12 @@ struct SurfaceScatter {
   LensScatter reflected_below;  // the beam reflected back down (light arriving from the −z side)
 
   // Null for "none". `context` names the file/surface/key in errors; tables are relative to base_dir.
+  // A cemented (glass–glass) interface holds no particles: a cl term there is an InputError.
   static std::shared_ptr<const SurfaceScatter> parse(std::string_view text, std::string_view context, double wavelength_m,
                                                      const std::filesystem::path& base_dir, double index_above,
-                                                     double index_below);
+                                                     double index_below, bool cemented = false);
+  // MODEL without its cl terms ("none" when nothing is left): a run-wide default on a cemented interface.
+  static std::string without_particles(std::string_view text);
   const LensScatter& side(bool reflected, bool from_above) const {
     return !reflected ? transmitted : from_above ? reflected_above : reflected_below;
   }

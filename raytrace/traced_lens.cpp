@@ -154,10 +154,12 @@ TracedLens place_lens(const optics::Prescription& given_lens, const TracedLensOp
       const std::string context = given.scatter_context.empty() ? fmt::format("{}: surface {} scatter", at, i + 1)
                                                                 : given.scatter_context;
       s.scatter = SurfaceScatter::parse(given.scatter, context, wl, std::filesystem::path(lens.source).parent_path(),
-                                        n_above, n_below);
+                                        n_above, n_below, cemented);
     } else if (options.surface_scatter != "none") {
-      s.scatter = SurfaceScatter::parse(options.surface_scatter, fmt::format("{} (surface {})", options.surface_scatter_context, i + 1),
-                                        wl, options.surface_scatter_dir, n_above, n_below);
+      // The run-wide default: its particles only on the surfaces that face air.
+      const std::string model = cemented ? SurfaceScatter::without_particles(options.surface_scatter) : options.surface_scatter;
+      s.scatter = SurfaceScatter::parse(model, fmt::format("{} (surface {})", options.surface_scatter_context, i + 1), wl,
+                                        options.surface_scatter_dir, n_above, n_below);
     }
     double z0 = 0, z1 = 0;
     s.z_range(z0, z1);

@@ -34,14 +34,28 @@ double part_value(const raytrace::PstPoint& p, const std::string& name) {
   return 0.0;
 }
 
-// The cl terms of the setup's lumped lens scatter: their by_part names and levels.
+// Every lens-scatter term's by_part name with the term: the ideal lens's lumped terms
+// ("lens_scatter:cl:300"), or each term of each scattering surface of a traced lens ("lens_s3:cl:300").
+std::vector<std::pair<std::string, const raytrace::LensScatter::Term*>> lens_terms(const RunSetup& s) {
+  std::vector<std::pair<std::string, const raytrace::LensScatter::Term*>> out;
+  if (s.lens)
+    for (const auto& surface : s.lens->lens.surfaces)
+      if (surface.scatter)
+        for (std::size_t i = 0; i < surface.scatter->transmitted.term_count(); ++i) {
+          const auto& t = surface.scatter->transmitted.term(i);
+          out.emplace_back(surface.name + ":" + t.description, &t);
+        }
+  if (s.lens_scatter)
+    for (std::size_t i = 0; i < s.lens_scatter->term_count(); ++i)
+      out.emplace_back("lens_scatter:" + s.lens_scatter->term(i).description, &s.lens_scatter->term(i));
+  return out;
+}
+
+// The cl terms among them: their by_part names and levels.
 std::vector<std::pair<std::string, double>> particle_terms(const RunSetup& s) {
   std::vector<std::pair<std::string, double>> out;
-  if (!s.lens_scatter) return out;
-  for (std::size_t i = 0; i < s.lens_scatter->term_count(); ++i) {
-    const auto& t = s.lens_scatter->term(i);
-    if (t.kind == raytrace::LensScatter::TermKind::particles) out.emplace_back("lens_scatter:" + t.description, t.level);
-  }
+  for (const auto& [name, t] : lens_terms(s))
+    if (t->kind == raytrace::LensScatter::TermKind::particles) out.emplace_back(name, t->level);
   return out;
 }
 
@@ -95,17 +109,16 @@ FocalBreakdown worst_focal_breakdown(const RunSetup& s, const ChainResult& r) {
   };
   for (std::size_t m = 0; m < b.by_mechanism_w_m2.size(); ++m)
     b.by_mechanism_w_m2[m] = through(table_of(r.pst_focal, [&](const raytrace::PstPoint& p) { return p.by_mechanism[m]; }));
-  if (s.lens)  // a traced lens: each scattering surface's share (light whose last scatter was there)
-    for (const auto& surface : s.lens->lens.surfaces)
-      if (surface.scatter)
-        b.lens_terms_w_m2.emplace_back(
-            surface.name, through(table_of(r.pst_focal, [&](const raytrace::PstPoint& p) { return part_value(p, surface.name); })));
-  if (s.lens_scatter)
-    for (std::size_t i = 0; i < s.lens_scatter->term_count(); ++i) {
-      const std::string name = "lens_scatter:" + s.lens_scatter->term(i).description;
-      b.lens_terms_w_m2.emplace_back(s.lens_scatter->term(i).description,
-                                     through(table_of(r.pst_focal, [&](const raytrace::PstPoint& p) { return part_value(p, name); })));
-    }
+  for (const auto& [name, t] : lens_terms(s)) {
+    const double w = through(table_of(r.pst_focal, [&](const raytrace::PstPoint& p) { return part_value(p, name); }));
+    // The lumped terms by their own description; a traced lens's by surface and term.
+    b.lens_terms_w_m2.emplace_back(s.lens ? name : t->description, w);
+    auto same = [&](const FocalBreakdown::TermTotal& e) { return e.term == t->description; };
+    auto it = std::find_if(b.by_term.begin(), b.by_term.end(), same);
+    if (it == b.by_term.end()) it = b.by_term.insert(b.by_term.end(), {t->description, 0.0, 0});
+    it->w_m2 += w;
+    ++it->surfaces;
+  }
   return b;
 }
 
@@ -113,14 +126,15 @@ CleanlinessLimit cleanliness_limit(const RunSetup& s, const ChainResult& r) {
   CleanlinessLimit out;
   const auto terms = particle_terms(s);
   if (terms.empty()) {
-    out.reason = s.lens ? "a traced lens's particles scatter per surface, their share not separated from the surface's "
-                          "roughness, so the traced light cannot be rescaled by level (the bisection applies to the "
-                          "ideal lens's lumped cl term)"
+    out.reason = s.lens ? "no surface of the traced lens has a cl:LEVEL term (optics.surface_scatter, or the lens file's "
+                          "cleanliness_level)"
                         : "optics.lens_scatter has no cl:LEVEL term";
     return out;
   }
   out.computed = true;
-  for (const auto& t : terms) out.levels_now.push_back(t.second);
+  for (const auto& t : terms)
+    if (std::find(out.levels_now.begin(), out.levels_now.end(), t.second) == out.levels_now.end())
+      out.levels_now.push_back(t.second);
   auto focal_at = [&](double level) {
     return table_of(r.pst_focal, [&](const raytrace::PstPoint& p) {
       double v = p.pst.mean;

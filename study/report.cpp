@@ -39,7 +39,10 @@ std::string png_bytes(const cv::Mat& image) {
 
 std::string focal_breakdown_text(const FocalBreakdown& b) {
   std::vector<std::string> terms;
-  for (const auto& [name, v] : b.lens_terms_w_m2) terms.push_back(fmt::format("{} {}", name, g3(v)));
+  for (const auto& t : b.by_term)
+    terms.push_back(t.surfaces > 1 || b.lens_terms_w_m2.size() > b.by_term.size()
+                        ? fmt::format("{} on {} surface{} {}", t.term, t.surfaces, t.surfaces > 1 ? "s" : "", g3(t.w_m2))
+                        : fmt::format("{} {}", t.term, g3(t.w_m2)));
   const auto& m = b.by_mechanism_w_m2;
   return fmt::format("{} W/m²: lens scatter of direct and baffle light {}{}, baffle light alone {}, ghosts {}, direct {}",
                      pm(b.total_w_m2, b.total_err_w_m2), g3(m[2]),

@@ -2,8 +2,8 @@
 // `--surface-scatter`, `[optics] surface_scatter`):
 //  - a TOML lens whose first surface states roughness_nm and cleanliness_level: `stray pst --lens`
 //    reports that surface's model and its TIS at normal incidence (scalar theory with the surface's
-//    own index step, plus the covered fraction) in lens.surface_scatter, and its share of the focal
-//    PST in by_part; the unscattering second surface has none;
+//    own index step, plus the covered fraction) in lens.surface_scatter, and each of its terms' share
+//    of the focal PST in by_part ("lens_s1:roughness:2", "lens_s1:cl:500"); the second surface has none;
 //  - --surface-scatter gives the second surface the run's model and leaves the first its own;
 //  - `stray optics inspect --json` lists each surface's scatter as the file states it;
 //  - bad input exits 2 naming the flag, key or file line, with no output file: --surface-scatter
@@ -63,10 +63,13 @@ TEST(SurfaceScatterCli, LensFileScatterIsTracedAndReported) {
   EXPECT_NEAR(ss[0]["tis_reflected_normal"].get<double>(), std::pow(4 * M_PI * 2e-9 / 550e-9, 2) + pac, 1e-9);
   EXPECT_EQ(inspect["surfaces"][0]["scatter"], "roughness:2+cl:500");
   EXPECT_TRUE(inspect["surfaces"][1]["scatter"].is_null());
-  for (const auto& p : j["points"]) {
-    EXPECT_GT(p["by_part"]["lens_s1"].get<double>(), 0.0) << p["theta_deg"];
-    EXPECT_EQ(p["by_part"]["lens_s2"].get<double>(), 0.0);
-    EXPECT_GE(p["by_mechanism"]["optics_scatter"].get<double>(), p["by_part"]["lens_s1"].get<double>() * (1 - 1e-12));
+  for (const auto& p : j["points"]) {  // each surface term its own part
+    const double rough = p["by_part"]["lens_s1:roughness:2"], dust = p["by_part"]["lens_s1:cl:500"];
+    EXPECT_GT(rough, 0.0) << p["theta_deg"];
+    EXPECT_GT(dust, 0.0) << p["theta_deg"];
+    EXPECT_EQ(p["by_part"]["lens_s1"].get<double>(), 0.0);  // the surface's own part never scores
+    EXPECT_FALSE(p["by_part"].contains("lens_s2:roughness:1"));
+    EXPECT_GE(p["by_mechanism"]["optics_scatter"].get<double>(), (rough + dust) * (1 - 1e-12));
   }
 
   // The run's default for the surface that states none; the first keeps its own.
@@ -76,7 +79,7 @@ TEST(SurfaceScatterCli, LensFileScatterIsTracedAndReported) {
   ASSERT_EQ(k["lens"]["surface_scatter"].size(), 2u);
   EXPECT_EQ(k["lens"]["surface_scatter"][0]["model"], "roughness:2+cl:500");
   EXPECT_EQ(k["lens"]["surface_scatter"][1]["model"], "roughness:1");
-  for (const auto& p : k["points"]) EXPECT_GT(p["by_part"]["lens_s2"].get<double>(), 0.0);
+  for (const auto& p : k["points"]) EXPECT_GT(p["by_part"]["lens_s2:roughness:1"].get<double>(), 0.0);
   EXPECT_EQ(files_in(dir), (std::vector<std::string>{"lens.toml"}));
 }
 

@@ -120,6 +120,23 @@ optics::Prescription doublet(const std::string& scatter) {
   return p;
 }
 
+// A cemented interface holds no particles: the run-wide default drops its cl terms there, a lens
+// file's cl term there is refused.
+TEST(SurfaceScatter, NoParticlesInACementedInterface) {
+  EXPECT_EQ(SurfaceScatter::without_particles("roughness:1+cl:300"), "roughness:1");
+  EXPECT_EQ(SurfaceScatter::without_particles("cl:300+abg:1e-4,1e-3,2+cl:100"), "abg:1e-4,1e-3,2");
+  EXPECT_EQ(SurfaceScatter::without_particles("cl:300"), "none");
+  TracedLensOptions o;
+  o.mechanics = false;
+  o.surface_scatter = "roughness:1+cl:300";
+  const TracedLens lens = place_lens(doublet(""), o, 0.01);
+  ASSERT_TRUE(lens.surfaces[1].scatter);
+  EXPECT_EQ(lens.surfaces[0].scatter->description, "roughness:1+cl:300");
+  EXPECT_EQ(lens.surfaces[1].scatter->description, "roughness:1");  // N-BK7 | SF5
+  EXPECT_EQ(lens.surfaces[2].scatter->description, "roughness:1+cl:300");
+  EXPECT_THROW(place_lens(doublet("cl:300"), TracedLensOptions{}, 0.01), InputError);
+}
+
 TEST(SurfaceScatter, AimedDirectionsLandWhereTheyWereAimed) {
   TracedLensOptions o;
   o.mechanics = false;
@@ -206,7 +223,7 @@ TEST(SurfaceScatter, TubeInFrontOfAScatteringPlaneHasTheLumpedClosedForm) {
   for (const auto& part : lens.mechanics.parts) mesh.parts.push_back(part);
   const Scene scene(mesh, lens.surfaces);
   const PstProblem problem = problem_of(scene, Receiver::traced_lens(kA, f, geometry::FocalMask::rectangle(hx, hy), lens.geometry),
-                                        "absorber", 1);
+                                        "absorber", 2);
   std::vector<SourceDirection> dirs;
   for (double t : {4.0, 6.0, 8.0, 10.0, 12.0}) dirs.push_back({deg_to_rad(t), 0.0});
   PstOptions options;
@@ -214,6 +231,10 @@ TEST(SurfaceScatter, TubeInFrontOfAScatteringPlaneHasTheLumpedClosedForm) {
   const PstCurve fwd = compute_pst(problem, dirs, PstMethod::forward, options);
   const PstCurve adj = compute_pst(problem, dirs, PstMethod::adjoint, options);
   const int plane_part = static_cast<int>(scene.mesh_part_count());
+  ASSERT_EQ(scene.part_name(plane_part), "lens_s1");
+  const std::size_t term_part = problem.surface_term_part(plane_part, 0);  // its one term's tally part
+  ASSERT_EQ(problem.tally_part_names().at(term_part), fmt::format("lens_s1:abg:{},{},2", kAbgA, kAbgB));
+  ASSERT_EQ(problem.tally_part_count(), scene.part_count() + 1);
   for (std::size_t k = 0; k < dirs.size(); ++k) {
     const Eigen::Vector2d beta0(-std::sin(dirs[k].theta_rad), 0.0);  // the light's own direction cosines
     const int m = 300;
@@ -237,7 +258,7 @@ TEST(SurfaceScatter, TubeInFrontOfAScatteringPlaneHasTheLumpedClosedForm) {
       EXPECT_NEAR(p.pst.mean, exact, 3 * p.pst.std_error + 0.01 * exact) << c->method << " " << p.theta_deg;
       EXPECT_LT(p.pst.std_error, 0.05 * exact) << c->method << " " << p.theta_deg;
       EXPECT_NEAR(p.by_mechanism[static_cast<std::size_t>(Mechanism::optics_scatter)], p.pst.mean, 1e-9 * exact);
-      EXPECT_NEAR(p.by_part[static_cast<std::size_t>(plane_part)].second, p.pst.mean, 1e-9 * exact);
+      EXPECT_NEAR(p.by_part[term_part].second, p.pst.mean, 1e-9 * exact);
     }
   }
 }
@@ -265,10 +286,13 @@ struct SingletRig {
         0.012, f, geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0))), lens.geometry);
     problem = problem_of(*scene, receiver, tube, first_lens_part);
   }
-  // The share of the two lens surfaces (lens_s1, lens_s2: the parts before the detector's).
+  // The share of the two lens surfaces' scatter terms (lens_s1:…, lens_s2:…, after the scene's parts).
   double surface_share(const PstPoint& p) const {
-    const std::size_t n = scene->part_count();
-    return p.by_part[n - 3].second + p.by_part[n - 2].second;
+    double sum = 0.0;
+    for (std::size_t k = scene->part_count(); k < p.by_part.size(); ++k) sum += p.by_part[k].second;
+    EXPECT_EQ(p.by_part.size(), scene->part_count() + 4);  // two terms on each surface
+    EXPECT_EQ(p.by_part.back().first, "lens_s2:cl:600");
+    return sum;
   }
 };
 
