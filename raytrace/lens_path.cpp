@@ -53,14 +53,16 @@ namespace {
 // a fully reflecting coating or detector) reflects and R = 0 transmits, both without a draw.
 //
 // Surface scatter (raytrace/surface_scatter.h), on the side (transmitted or reflected) each part
-// leaves on. `hooks` is null for the specular chain: the side's throughput × its specular fraction.
-// Otherwise (trace_lens_path's own chains) `hooks->aim(side, part, point, throughput)` makes the
-// next-event estimate of the side's scatter first, then a roulette: with probability TIS the light
-// scatters (the chain ends as Kind::surface_scatter; a reflected part split off is handed to
-// `branch` with a progress of that kind), else it goes on with throughput × specular/(1 − TIS), the
-// rest booked in `absorbed`. Power is conserved path by path.
+// leaves on. `hooks` null: the side's throughput × its specular fraction. Otherwise
+// `hooks->aim(side, part, point, throughput, progress)` makes the next-event estimate of the side's
+// scatter first (progress: the chain's record so far); then, with `roulette` (trace_lens_path's own
+// chains), with probability TIS the light scatters (the chain ends as Kind::surface_scatter; a
+// reflected part split off is handed to `branch` with a progress of that kind), else it goes on with
+// throughput × specular/(1 − TIS), the rest booked in `absorbed`: power is conserved path by path.
+// Without `roulette` (a next-event connection) it goes on with its specular fraction.
 struct ChainHooks {
-  std::function<void(const ScatterSide&, int part, const Eigen::Vector3d& point, double throughput)> aim;
+  std::function<void(const ScatterSide&, int part, const Eigen::Vector3d& point, double throughput, const ChainEnd& progress)> aim;
+  bool roulette = true;
 };
 
 template <class Branch>
@@ -76,11 +78,11 @@ void follow_chain(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected
     if (!surface.scatter) return false;
     side = adjoint ? scatter_side(surface, p, -d_out, -d_in, side_reflected)
                    : scatter_side(surface, p, d_in, d_out, side_reflected);
-    if (!hooks) {
+    if (hooks) hooks->aim(side, part, p, t, end);
+    if (!hooks || !hooks->roulette) {
       t *= side.specular;
       return false;
     }
-    hooks->aim(side, part, p, t);
     const double tis = side.in.tis;
     if (rng.uniform() < tis) return true;
     const double keep = tis < 1.0 ? side.specular / (1.0 - tis) : 0.0;
@@ -190,6 +192,19 @@ ChainEnd follow_optics(const PstProblem& problem, Ray& ray, Rng& rng, bool& refl
 
 namespace {
 
+// follow_optics with aims at the scattering surfaces it crosses (`hooks`, no roulette).
+ChainEnd follow_aimed(const PstProblem& problem, Ray& ray, Rng& rng, bool& reflected, const ChainHooks& hooks) {
+  ChainEnd end;
+  double throughput = 1.0;
+  follow_chain(problem, ray, rng, reflected, end, false, throughput, [](const Ray&, double, const ChainEnd&) {}, &hooks);
+  end.weight = throughput;
+  return end;
+}
+
+}  // namespace
+
+namespace {
+
 // Next-event estimation from a vertex p inside the lens (below the top of its first surface, above
 // the detector: barrel, mounts, edges): a uniform point of the mask and a shadow ray to it (lens
 // surfaces in the way occlude it), G = cos θ_d·A_mask/r² (cos θ_d at the detector).
@@ -294,11 +309,30 @@ struct PathBranch {
   bool adjoint_owned = false, surface_scattered = false;
   bool at_vertex = false;       // the branch starts with chain's surface-scatter vertex (split off)
   int prev_surface = -1;        // the chain starts at a scatter on this optical surface's part
+  // prev_surface ≥ 0: the densities p_b, p_n of the chain in which that scatter happened (surface_mis).
+  double carry_bsdf_pdf = 1.0, carry_nee_pdf = 0.0;
   double prev_pdf = 0.0;
   Eigen::Vector3d prev_vertex = Eigen::Vector3d::Zero();
   ChainEnd chain;                   // the chain's progress (a default one: a new chain from ray)
   Eigen::Vector3d first_direction;  // the chain's first direction (MIS)
 };
+
+// Three techniques make a path x → … → a scatter at a lens surface → the detector
+// (docs/model.md §5.5): the BSDF at the chain's start x, then the aim at the surface (T1, `which`
+// 0); the BSDF at x, then the scatter roulette (T2, 1); the entrance connection at x, then the aim
+// (T3, 2). Their path densities p_b·p_A, p_b·q_B, p_n·p_A (p_b, p_n: the BSDF's and the entrance
+// connection's densities of the chain's first direction at x; p_b = 1, p_n = 0 for a chain that
+// does not start at a non-specular mesh vertex; p_A the aim's, q_B = f cos θ the roulette's) give
+// the balance heuristic; NEE only (no MIS): T3 where it can, else T1, else T2.
+double surface_mis(int which, double p_b, double p_n, double p_a, double q_b, bool mis) {
+  const double d[3] = {p_b * p_a, p_b * q_b, p_n * p_a};
+  if (mis) {
+    const double sum = d[0] + d[1] + d[2];
+    return sum > 0 ? d[which] / sum : 0.0;
+  }
+  const int best = d[2] > 0 ? 2 : d[0] > 0 ? 0 : 1;
+  return which == best ? 1.0 : 0.0;
+}
 
 bool lens_scatters(const Scene& scene) {
   for (std::size_t part = scene.mesh_part_count(); part < scene.part_count(); ++part)
@@ -337,13 +371,21 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
   // Light the adjoint scores itself does not score here (PathBranch::adjoint_owned).
   auto owned = [&] { return !b.adjoint_owned || b.surface_scattered; };
 
+  // The densities p_b, p_n (surface_mis) of the current chain, from its progress.
+  auto chain_densities = [&](const ChainEnd& progress, double& p_b, double& p_n) {
+    p_b = 1.0, p_n = 0.0;
+    if (!b.after_diffuse) return;
+    p_b = b.prev_pdf;
+    if (c.nee && progress.first_part == entrance_part(scene))
+      p_n = entrance_pdf(scene, b.prev_vertex, b.first_direction, progress.first_distance_m);
+  };
   // Next-event estimation of a lens surface's scatter (surface_scatter.h): a direction aimed at the
-  // mask through the rest of the lens, its specular chain traced; the balance heuristic against the
-  // scatter roulette's own density q_B = TIS·pdf = f cos θ (the continuation sampled by the lobe).
-  ChainHooks hooks;
-  hooks.aim = [&](const ScatterSide& side, int part, const Eigen::Vector3d& p, double t) {
+  // mask through the rest of the lens, its specular chain traced, each term scoring in its own
+  // part; `weight(p_A, q_B)` the technique's MIS weight.
+  auto aim = [&](const ScatterSide& side, int part, const Eigen::Vector3d& p, double t, int order,
+                 const auto& weight) {
     const OpticalSurface& surface = *scene.optical(part);
-    if (!c.nee || b.order + 1 > c.options.max_order || !aims_at_field(surface)) return;
+    if (!c.nee || order > c.options.max_order || !aims_at_field(surface)) return;
     const FieldLink link = sample_field(surface, receiver.mask(), p, rng);
     if (!link.valid) return;
     const Eigen::Vector3d local = side.frame.to_local(link.direction);
@@ -356,12 +398,20 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     bool connection_reflected = b.reflected;
     const ChainEnd e = follow_optics(c.problem, connection, rng, connection_reflected);
     if (e.kind != ChainEnd::Kind::detector || !e.on_mask) return;
-    const double mis_weight = c.mis ? link.pdf_sr / (link.pdf_sr + q) : 1.0;
-    const double value = t * q / link.pdf_sr * e.weight * mis_weight;
-    for (std::size_t i = 0; i < side.model->term_count(); ++i)  // each term in its own tally part
+    const double value = t * q / link.pdf_sr * e.weight * weight(link.pdf_sr, q);
+    if (!(value > 0)) return;
+    for (std::size_t i = 0; i < side.model->term_count(); ++i)
       if (per_term[i] > 0)
-        add(value * per_term[i] / f, b.order + 1, static_cast<int>(c.problem.surface_term_part(part, i)),
+        add(value * per_term[i] / f, order, static_cast<int>(c.problem.surface_term_part(part, i)),
             Mechanism::optics_scatter, e.point);
+  };
+  // The path's own chains: T1 (surface_mis) against the roulette that follows.
+  ChainHooks hooks;
+  hooks.aim = [&](const ScatterSide& side, int part, const Eigen::Vector3d& p, double t, const ChainEnd& progress) {
+    double p_b = 1.0, p_n = 0.0;
+    chain_densities(progress, p_b, p_n);
+    aim(side, part, p, t, b.order + 1,
+        [&](double p_a, double q) { return surface_mis(0, p_b, p_n, p_a, q, c.mis); });
   };
   for (;;) {
     while (true) {
@@ -406,9 +456,9 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
         tally.energy.received += throughput;
         double weight = owned() ? 1.0 : 0.0;
         if (b.prev_surface >= 0 && c.nee) {
-          // The same light as the surface scatter's aimed connection?
-          const double p_nee = field_pdf(*scene.optical(b.prev_surface), receiver.mask(), b.prev_vertex, b.first_direction);
-          if (p_nee > 0.0) weight = c.mis ? b.prev_pdf / (b.prev_pdf + p_nee) : 0.0;
+          // The same light as an aimed connection at that surface (T1, T3 of surface_mis)?
+          const double p_a = field_pdf(*scene.optical(b.prev_surface), receiver.mask(), b.prev_vertex, b.first_direction);
+          weight *= surface_mis(1, b.carry_bsdf_pdf, b.carry_nee_pdf, p_a, b.prev_pdf, c.mis);
         }
         if (b.after_diffuse && c.nee) {
           // The same light as a next-event connection of the previous vertex (window or detector)?
@@ -443,6 +493,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           tally.energy.absorbed += b.throughput;
           break;
         }
+        chain_densities(end, b.carry_bsdf_pdf, b.carry_nee_pdf);
         ++b.order;
         b.last_part = static_cast<int>(c.problem.surface_term_part(end.hit.part, s.term));
         b.optics_scatter = b.surface_scattered = b.through_optics = true;
@@ -487,21 +538,33 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
       const Eigen::Vector3d wi = frame.to_local(-b.ray.direction);
 
       // Next-event estimation: a point of the lens's entrance surface, then that connection's own
-      // chain (a roulette: a connection never splits). Not for light the adjoint scores itself: a
-      // connection's chain does not scatter at the lens surfaces.
-      if (c.nee && !model.is_specular() && owned()) {
+      // chain (a roulette: a connection never splits), aiming at every scattering surface it
+      // crosses (T3 of surface_mis) and passing its specular fraction.
+      if (c.nee && !model.is_specular()) {
         const EntranceLink link = sample_entrance(scene, p, rng);
         if (link.valid) {
           const Eigen::Vector3d wo = frame.to_local(link.direction);
           const double f = wo.z() > 0 ? model.eval(wi, wo) : 0.0;
           if (f > 0) {
+            // Unoccluded: the chain's first hit is the entrance at the sampled point.
+            auto reached = [&](const ChainEnd& e) {
+              return e.first_part == entrance_part(scene) &&
+                     std::abs(e.first_distance_m - link.distance_m) <= 1e-6 * link.distance_m + scene.offset_m();
+            };
+            const double p_b = model.pdf(wi, wo), p_n = 1.0 / link.factor;
+            ChainHooks connection_hooks;
+            connection_hooks.roulette = false;
+            connection_hooks.aim = [&](const ScatterSide& side, int part, const Eigen::Vector3d& at, double t,
+                                       const ChainEnd& progress) {
+              if (!reached(progress)) return;
+              aim(side, part, at, throughput * f * wo.z() * link.factor * t, b.order + 1,
+                  [&](double p_a, double q) { return surface_mis(2, p_b, p_n, p_a, q, c.mis); });
+            };
             Ray connection{scene.leave_surface(p, n, link.direction), link.direction};
             bool connection_reflected = b.reflected;
-            const ChainEnd e = follow_optics(c.problem, connection, rng, connection_reflected);
-            // Unoccluded: the chain's first hit is the entrance at the sampled point.
-            const bool reached = e.first_part == entrance_part(scene) &&
-                                 std::abs(e.first_distance_m - link.distance_m) <= 1e-6 * link.distance_m + scene.offset_m();
-            if (reached && e.kind == ChainEnd::Kind::detector && e.on_mask) {
+            const ChainEnd e = scattering_lens ? follow_aimed(c.problem, connection, rng, connection_reflected, connection_hooks)
+                                               : follow_optics(c.problem, connection, rng, connection_reflected);
+            if (reached(e) && e.kind == ChainEnd::Kind::detector && e.on_mask && owned()) {
               const double mis_weight = c.mis ? 1.0 / (1.0 + model.pdf(wi, wo) * link.factor) : 1.0;
               add(throughput * f * wo.z() * link.factor * e.weight * mis_weight, b.order, hit.part,
                   mechanism_of(b.order, connection_reflected, b.optics_scatter), e.point);
