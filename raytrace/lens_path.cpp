@@ -37,6 +37,7 @@
 #include "core/units.h"
 #include "raytrace/dielectric_interface.h"
 #include "raytrace/forward_path.h"
+#include "raytrace/lens_links.h"
 #include "raytrace/scatter_frame.h"
 
 namespace stray::raytrace {
@@ -204,85 +205,6 @@ ChainEnd follow_aimed(const PstProblem& problem, Ray& ray, Rng& rng, bool& refle
 }  // namespace
 
 namespace {
-
-// Next-event estimation from a vertex p inside the lens (below the top of its first surface, above
-// the detector: barrel, mounts, edges): a uniform point of the mask and a shadow ray to it (lens
-// surfaces in the way occlude it), G = cos θ_d·A_mask/r² (cos θ_d at the detector).
-struct DetectorLink {
-  Eigen::Vector3d direction, target;
-  double distance_m = 0.0, factor = 0.0;
-  bool valid = false;
-};
-
-bool inside_lens(const Receiver& r, const Eigen::Vector3d& p) {
-  return p.z() < r.lens().inner_top_z_m && p.z() > r.lens().detector_z_m;
-}
-
-DetectorLink sample_detector(const Receiver& r, const Eigen::Vector3d& p, Rng& rng) {
-  DetectorLink link;
-  const Eigen::Vector2d m = r.mask().sample_uniform(rng.uniform(), rng.uniform());
-  link.target = Eigen::Vector3d(m.x(), m.y(), r.lens().detector_z_m);
-  const Eigen::Vector3d v = link.target - p;
-  link.distance_m = v.norm();
-  link.direction = v / link.distance_m;
-  const double cos_d = -link.direction.z();
-  if (!(cos_d > 0)) return link;
-  link.factor = cos_d * r.mask().area_m2() / (link.distance_m * link.distance_m);
-  link.valid = true;
-  return link;
-}
-
-// The solid-angle density of sample_detector(p) producing direction d.
-double detector_pdf(const Receiver& r, const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
-  if (!(d.z() < 0)) return 0.0;
-  const double t = (p.z() - r.lens().detector_z_m) / (-d.z());
-  const Eigen::Vector3d y = p + t * d;
-  if (!r.mask().transmits(y.x(), y.y())) return 0.0;
-  return t * t / (-d.z() * r.mask().area_m2());
-}
-
-// Next-event estimation onto the lens's first surface (its entrance, traced from above): a point y
-// uniform over the surface's projection on the z plane (the disk of its clear radius a), so
-// dω = dA_proj·|cos θ_y|/(|n_z(y)|·r²) and pdf_ω = r²·|n_z(y)|/(|cos θ_y|·π a²).
-struct EntranceLink {
-  Eigen::Vector3d direction;
-  double distance_m = 0.0, factor = 0.0;  // factor = 1/pdf_ω
-  bool valid = false;
-};
-
-int entrance_part(const Scene& scene) { return static_cast<int>(scene.mesh_part_count()); }
-
-EntranceLink sample_entrance(const Scene& scene, const Eigen::Vector3d& p, Rng& rng) {
-  EntranceLink link;
-  const OpticalSurface& s = *scene.optical(entrance_part(scene));
-  const double a = s.radius_m;
-  const double r = a * std::sqrt(rng.uniform()), phi = 2 * kPi * rng.uniform();
-  const double x = r * std::cos(phi), y = r * std::sin(phi);
-  const double z = s.z_at(r);
-  if (!std::isfinite(z)) return link;
-  const Eigen::Vector3d target(x, y, z);
-  const Eigen::Vector3d v = target - p;
-  link.distance_m = v.norm();
-  link.direction = v / link.distance_m;
-  const Eigen::Vector3d n = s.normal_up(target);
-  const double cos_y = -link.direction.dot(n);
-  if (!(cos_y > 0)) return link;  // the surface must be met from above (the object side)
-  // The caller accepts the connection only where its ray first meets anything at the target (a
-  // ray can cross a cap twice): the density is then that of the first crossing, as entrance_pdf.
-  link.factor = cos_y * kPi * a * a / (std::abs(n.z()) * link.distance_m * link.distance_m);
-  link.valid = true;
-  return link;
-}
-
-// The density of sample_entrance(p) producing d, given that d first meets the entrance at distance t.
-double entrance_pdf(const Scene& scene, const Eigen::Vector3d& p, const Eigen::Vector3d& d, double t) {
-  const OpticalSurface& s = *scene.optical(entrance_part(scene));
-  const Eigen::Vector3d y = p + t * d;
-  const Eigen::Vector3d n = s.normal_up(y);
-  const double cos_y = -d.dot(n);
-  if (!(cos_y > 0)) return 0.0;
-  return t * t * std::abs(n.z()) / (cos_y * kPi * s.radius_m * s.radius_m);
-}
 
 bool is_lens_part(const PstProblem& problem, int part) {
   return static_cast<std::size_t>(part) >= problem.first_lens_part;
