@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/units.h"
+#include "raytrace/surface_scatter.h"
 
 namespace stray::app {
 namespace {
@@ -61,7 +62,9 @@ raytrace::TracedLensOptions lens_options(const LensFlags& o, const std::function
   }
   if (given("--image-plane")) raytrace::parse_image_plane(o.image_plane, "--image-plane", base);
   if (given("--surface-scatter")) {
-    base.surface_scatter = o.surface_scatter;  // parsed (and checked) per surface by place_lens
+    // Checked here whether or not a surface takes it; parsed again per surface by place_lens.
+    raytrace::SurfaceScatter::parse(o.surface_scatter, "--surface-scatter", base.wavelength_m, {}, 1.0, 1.5);
+    base.surface_scatter = o.surface_scatter;
     base.surface_scatter_context = "--surface-scatter";
     base.surface_scatter_dir.clear();         // table files: relative to the working directory
   }

@@ -4,7 +4,9 @@
 // the detector, raytrace/dielectric_interface.h; no weight change: the Fresnel choice is a roulette,
 // but for the ghost splitting of direct light below)
 // joined at mesh vertices (baffle and lens mechanical parts) where the scatter models act as in the
-// ideal-lens path. A chain that the detector absorbs inside the mask scores the path's throughput.
+// ideal-lens path, and at scatters on the lens's own surfaces (raytrace/surface_scatter.h: aimed
+// next-event estimation at every crossing, a roulette for the continuation; see follow_chain and
+// surface_mis below). A chain that the detector absorbs inside the mask scores the path's throughput.
 // Next-event estimation at a non-specular vertex aims at a point of the lens's first surface (uniform
 // over its projected clear disk, met from the object side) and follows that connection's own
 // specular chain through the lens; it scores when that chain is absorbed inside the mask. A
@@ -389,7 +391,7 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
             p_nee = entrance_pdf(scene, b.prev_vertex, b.first_direction, end.first_distance_m);
           if (end.first_on_detector && inside_lens(receiver, b.prev_vertex))
             p_nee = detector_pdf(receiver, b.prev_vertex, b.first_direction);
-          if (p_nee > 0.0) weight = c.mis ? b.prev_pdf / (b.prev_pdf + p_nee) : 0.0;
+          if (p_nee > 0.0) weight *= c.mis ? b.prev_pdf / (b.prev_pdf + p_nee) : 0.0;
         }
         if (weight > 0.0)
           add(throughput * weight, b.order, b.last_part, mechanism_of(b.order, b.reflected, b.optics_scatter), end.point);

@@ -152,6 +152,10 @@ LensScatter::Term parse_term(std::string_view text, std::string_view context, do
     if (!(g > 0 && g <= 4)) throw_input_error("{}: g must be in (0, 4] (got {})", where, g);
     const double shoulder = std::pow(b, 1.0 / g);
     if (!(shoulder > 1e-9)) throw_input_error("{}: B^(1/g) = {} is below 1e-9: the lobe is narrower than any lens", where, shoulder);
+    // A measured BSDF's plausible range (as for tables): a higher peak takes the disk integral's
+    // quadrature minutes to resolve, and no lens scatters like that.
+    if (!(a / b <= kMaxTableBsdf))
+      throw_input_error("{}: the peak A/B = {:.3g} 1/sr exceeds {:g} 1/sr", where, a / b, kMaxTableBsdf);
     t.kind = LensScatter::TermKind::abg;
     const Shape& shape = analytic_shape(fmt::format("abg:{:a},{:a},{:a}", a, b, g), [&] {
       return RadialLobe::from_function([&](double r) { return a / (b + std::pow(r, g)); }, std::min(1e-2, 1e-2 * shoulder));
@@ -239,7 +243,8 @@ LensScatter LensScatter::parse(std::string_view text, std::string_view context, 
     if (piece == "none") throw_input_error("{}: 'none' cannot be summed with other terms", context);
     for (const Term& t : s.terms_)
       if (t.description == piece)
-        throw_input_error("{}: term '{}' appears twice in '{}' (write SURFACES instead, e.g. cl:300,2)", context, piece, text);
+        throw_input_error("{}: term '{}' appears twice in '{}' ({})", context, piece, text,
+                          options.one_surface ? "give it once: one surface" : "write SURFACES instead, e.g. cl:300,2");
     s.terms_.push_back(parse_term(piece, context, wavelength_m, base_dir, options));
     if (plus == std::string_view::npos) break;
     begin = plus + 1;

@@ -81,7 +81,9 @@ struct PstOptions {
   bool multiple_importance = true;
   double roulette_threshold = 1e-3;
   // Traced lens, forward only (the adjoint's own forward pass): a path whose first scatter vertex is
-  // reached without any optical event (lit directly) ends there, its power counted as truncated.
+  // reached without any optical event (lit directly) ends there, its power counted as truncated;
+  // through a lens with surface scatter it goes on but scores only what scatters at a lens surface
+  // (raytrace/lens_path.cpp).
   bool first_scatter_through_optics_only = false;  // below this throughput a path survives with p = throughput/threshold
   // Traced lens, forward (and the adjoint's forward pass): direct light (no scatter yet) is split
   // deterministically at each partial reflection (Fresnel, coating, detector) until it has taken this

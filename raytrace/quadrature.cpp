@@ -51,7 +51,17 @@ double annulus_integral(const std::function<double(double)>& lobe, double s, dou
     const double c = std::clamp((1 - s * s - r * r) / (2 * s * r), -1.0, 1.0);
     return lobe(r) * r * 2 * std::acos(-c) * drdu;
   };
-  return integrate(f, 0.0, 1.0, rel_tol);
+  // A lobe's peak at r → 0 lies inside the range when s → 1 (inner < 0.1): a decade of r − inner per piece (near
+  // u = 0, r − inner ≈ 6 s u²), so each piece's tolerance is relative to its own integral and a
+  // narrow peak the first coarse samples miss is still resolved in a few steps.
+  double sum = 0.0, u0 = 0.0;
+  for (double d = 1e-12; inner < 0.1 && d < 0.1 && d < 2 * s; d *= 10) {
+    const double u1 = std::sqrt(d / (6 * s));
+    if (u1 >= 0.5) break;
+    sum += integrate(f, u0, u1, rel_tol);
+    u0 = u1;
+  }
+  return sum + integrate(f, u0, 1.0, rel_tol);
 }
 
 }  // namespace stray::raytrace

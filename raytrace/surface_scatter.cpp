@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "core/error.h"
 
 namespace stray::raytrace {
@@ -29,9 +31,11 @@ std::shared_ptr<const SurfaceScatter> SurfaceScatter::parse(std::string_view tex
     throw_input_error("{}: the surface joins two media of the same index {:g}: nothing to scatter at", context, index_above);
   s->transmitted = LensScatter::parse(text, context, wavelength_m, base_dir, o);
   o.index_step = 2.0 * index_above;
-  s->reflected_above = LensScatter::parse(text, context, wavelength_m, base_dir, o);
+  s->reflected_above = LensScatter::parse(text, fmt::format("{} (reflected side, in n = {:.4f})", context, index_above),
+                                          wavelength_m, base_dir, o);
   o.index_step = 2.0 * index_below;
-  s->reflected_below = LensScatter::parse(text, context, wavelength_m, base_dir, o);
+  s->reflected_below = LensScatter::parse(text, fmt::format("{} (reflected side, in n = {:.4f})", context, index_below),
+                                          wavelength_m, base_dir, o);
   return s;
 }
 

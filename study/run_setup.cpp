@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "geometry/mesh_io.h"
+#include "raytrace/surface_scatter.h"
 #include "study/range_parse.h"
 
 namespace stray::study {
@@ -95,6 +96,11 @@ void setup_optics(RunSetup& r) {
     lens_options.detector_reflectance = s.number("optics.detector_reflectance");
     lens_options.gap_m = s.number("optics.lens_gap_mm") * kMmToM;
     lens_options.surface_scatter = s.string("optics.surface_scatter");
+    at_key(s, "optics.surface_scatter", [&] {  // checked here, whether or not a surface takes it
+      raytrace::SurfaceScatter::parse(lens_options.surface_scatter, "optics.surface_scatter", lens_options.wavelength_m,
+                                      s.file().parent_path(), 1.0, 1.5);
+      return 0;
+    });
     lens_options.surface_scatter_context = "optics.surface_scatter";
     lens_options.surface_scatter_dir = s.file().parent_path();
     at_key(s, "optics.image_plane", [&] {

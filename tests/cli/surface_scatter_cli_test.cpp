@@ -95,7 +95,8 @@ TEST(SurfaceScatterCli, BadSurfaceScatterExitsTwoNamingTheCause) {
       {"pst --baffle " + q(kBaffle) + " --material '*=absorber' --receiver focal --angles 2:2:1 --surface-scatter roughness:1",
        "--surface-scatter"},
       {pst_args(dir / "lens.toml", "--surface-scatter cl:300,2"), "SURFACES must be 1"},
-      {pst_args(dir / "lens.toml", "--surface-scatter roughness:1+abg:1,0,2"), "--surface-scatter (surface 2)"},
+      {pst_args(dir / "lens.toml", "--surface-scatter roughness:1+abg:1,0,2"), "--surface-scatter term 'abg:1,0,2': B must be positive"},
+      {pst_args(dir / "lens.toml", "--surface-scatter roughness:50"), "--surface-scatter (reflected side, in n = 1.0000)"},
       {pst_args(dir / "bogus.toml", ""), "bogus.toml:2: surface 1 scatter term 'bogus:1': unknown lens scatter model"},
       {"run ideal.toml --quick --out out", "optics.surface_scatter"},
   };

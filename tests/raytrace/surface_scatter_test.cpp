@@ -331,6 +331,26 @@ TEST(SurfaceScatter, AimedScatterAgreesWithTheScatterRouletteAlone) {
   }
 }
 
+// The adjoint's forward pass scores only light that scatters at a lens surface once the path's first
+// scatter was lit directly (a mesh-vertex connection's MIS weight once replaced that zero and let
+// glossy baffle light through twice): behind a glossy tube its `baffle` mechanism (baffle scatter
+// only) is exactly 0 at 6° (direct light on the lens: ghosts of it reach the wall through the
+// optics, legitimately this pass's) and at 20°, where all of it lies in the surfaces' term parts.
+TEST(SurfaceScatter, TheAdjointsForwardPassScoresOnlyLensSurfaceScatterOfDirectlyLitLight) {
+  const SingletRig rig("roughness:20,1,0.05+cl:600", "abg:1e-2,1e-3,2,0.5");
+  const std::vector<SourceDirection> dirs{{deg_to_rad(6.0), 0.0}, {deg_to_rad(20.0), 0.0}};
+  PstOptions options;
+  options.paths_per_angle = 100'000;
+  options.max_order = 3;
+  options.first_scatter_through_optics_only = true;
+  const PstCurve pass = estimate_forward(rig.problem, dirs, options, true);
+  for (const PstPoint& p : pass.points) {
+    EXPECT_GT(p.pst.mean, 0.0);
+    EXPECT_EQ(p.by_mechanism[static_cast<std::size_t>(Mechanism::baffle)], 0.0) << p.theta_deg;
+  }
+  EXPECT_NEAR(rig.surface_share(pass.points[1]), pass.points[1].pst.mean, 1e-12 * pass.points[1].pst.mean);
+}
+
 // Baffle light and direct light together (Lambertian tube): the adjoint, which leaves every path
 // with a lens-surface scatter to its forward pass, agrees with the forward estimator; one thread
 // gives the same numbers as two.
