@@ -109,7 +109,9 @@ FocalBreakdown worst_focal_breakdown(const RunSetup& s, const ChainResult& r) {
   };
   for (std::size_t m = 0; m < b.by_mechanism_w_m2.size(); ++m)
     b.by_mechanism_w_m2[m] = through(table_of(r.pst_focal, [&](const raytrace::PstPoint& p) { return p.by_mechanism[m]; }));
-  for (const auto& [name, t] : lens_terms(s)) {
+  for (const auto& entry : lens_terms(s)) {  // no structured binding: clang 14 cannot capture one
+    const std::string& name = entry.first;
+    const raytrace::LensScatter::Term* t = entry.second;
     const double w = through(table_of(r.pst_focal, [&](const raytrace::PstPoint& p) { return part_value(p, name); }));
     // The lumped terms by their own description; a traced lens's by surface and term.
     b.lens_terms_w_m2.emplace_back(s.lens ? name : t->description, w);
