@@ -404,14 +404,9 @@ void trace_lens_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
           tally.energy.truncated += throughput;
           break;
         }
-        if (b.order == 0 && c.options.max_ghost_order > 0 && b.throughput < 1.0) {  // as at a mesh vertex below
-          if (rng.uniform() >= b.throughput) {
-            tally.energy.roulette -= b.throughput;
-            break;
-          }
-          tally.energy.roulette += 1.0 - b.throughput;
-          b.throughput = 1.0;
-        }
+        // A split branch keeps its weight here (unlike at a mesh vertex): the aims at this crossing
+        // already carried it, and a roulette back to weight 1 would make its rare survivors' aims
+        // a heavy tail.
         const LensScatter::Sample s = end.side.model->sample(end.side.in, rng);
         if (!s.valid) {
           tally.energy.absorbed += b.throughput;

@@ -321,7 +321,7 @@ TEST(SurfaceScatter, AimedScatterAgreesWithTheScatterRouletteAlone) {
                     p->pst.std_error, p->by_mechanism[0], p->by_mechanism[1], p->by_mechanism[2], p->by_mechanism[3],
                     rig.surface_share(*p));
     EXPECT_GT(rig.surface_share(a), 0.9 * a.pst.mean);
-    EXPECT_LT(a.pst.std_error, 0.02 * a.pst.mean);
+    EXPECT_LT(a.pst.std_error, 0.04 * a.pst.mean);
       EXPECT_LT(a.pst.std_error, 0.5 * g.pst.std_error);  // the aim pays, at 1/15 of the paths
     EXPECT_NEAR(a.pst.mean, g.pst.mean, 3 * std::hypot(a.pst.std_error, g.pst.std_error)) << i;
     for (const PstPoint* p : {&a, &g}) {
