@@ -371,27 +371,24 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
   fmt::print("  full curve 0:90:0.5       {:.2f} s (worst rel. error {:.4f} over {} points with PST >= {:g})\n",
              j["full_curve_seconds"].get<double>(), j["full_curve"]["worst_rel_err"].get<double>(),
              j["full_curve"]["points_above_floor"].get<std::size_t>(), o.pst_floor);
-  fmt::print("  focal forward paths/s: ideal lens vs the traced Double Gauss ({} surfaces)\n",
-             j["lens"]["traced_surfaces"].get<std::size_t>());
-  for (const auto& [angle, v] : j["lens"]["by_angle"].items())
-    fmt::print("    {:>4}°  {:12.4g}  {:12.4g}  ratio {:.3f}\n", angle, v["ideal_paths_per_s"].get<double>(),
-               v["traced_paths_per_s"].get<double>(), v["ratio"].get<double>());
-  fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f}\n", j["lens"]["ideal_paths_per_s"].get<double>(),
-             j["lens"]["traced_paths_per_s"].get<double>(), j["lens"]["ratio"].get<double>());
-  const auto& ls = j["lens_scatter"];
-  fmt::print("  focal forward paths/s: ideal lens without vs with lens scatter {}\n", ls["model"].get<std::string>());
-  for (const auto& [angle, v] : ls["by_angle"].items())
-    fmt::print("    {:>4}°  {:12.4g}  {:12.4g}  ratio {:.3f}\n", angle, v["ideal_paths_per_s"].get<double>(),
-               v["lens_scatter_paths_per_s"].get<double>(), v["ratio"].get<double>());
-  fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f} (slowdown {:.1f} %)\n", ls["ideal_paths_per_s"].get<double>(),
-             ls["lens_scatter_paths_per_s"].get<double>(), ls["ratio"].get<double>(), ls["slowdown_percent"].get<double>());
-  const auto& ss = j["surface_scatter"];
-  fmt::print("  focal forward paths/s: traced lens without vs with surface scatter {}\n", ss["model"].get<std::string>());
-  for (const auto& [angle, v] : ss["by_angle"].items())
-    fmt::print("    {:>4}°  {:12.4g}  {:12.4g}  ratio {:.3f}\n", angle, v["traced_paths_per_s"].get<double>(),
-               v["surface_scatter_paths_per_s"].get<double>(), v["ratio"].get<double>());
-  fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f} (slowdown {:.1f} %)\n", ss["traced_paths_per_s"].get<double>(),
-             ss["surface_scatter_paths_per_s"].get<double>(), ss["ratio"].get<double>(), ss["slowdown_percent"].get<double>());
+  // A focal paths/s comparison block (compare_focal_rates): per angle, then over the three.
+  auto rates = [](const nlohmann::json& block, const std::string& title, const char* base, const char* other) {
+    fmt::print("  focal forward paths/s: {}\n", title);
+    for (const auto& [angle, v] : block["by_angle"].items())
+      fmt::print("    {:>4}°  {:12.4g}  {:12.4g}  ratio {:.3f}\n", angle, v[base].get<double>(), v[other].get<double>(),
+                 v["ratio"].get<double>());
+    fmt::print("    all    {:12.4g}  {:12.4g}  ratio {:.3f}{}\n", block[base].get<double>(), block[other].get<double>(),
+               block["ratio"].get<double>(),
+               block.contains("slowdown_percent")
+                   ? fmt::format(" (slowdown {:.1f} %)", block["slowdown_percent"].get<double>())
+                   : "");
+  };
+  rates(j["lens"], fmt::format("ideal lens vs the traced Double Gauss ({} surfaces)", j["lens"]["traced_surfaces"].get<std::size_t>()),
+        "ideal_paths_per_s", "traced_paths_per_s");
+  rates(j["lens_scatter"], "ideal lens without vs with lens scatter " + j["lens_scatter"]["model"].get<std::string>(),
+        "ideal_paths_per_s", "lens_scatter_paths_per_s");
+  rates(j["surface_scatter"], "traced lens without vs with surface scatter " + j["surface_scatter"]["model"].get<std::string>(),
+        "traced_paths_per_s", "surface_scatter_paths_per_s");
 }
 
 void add_bench_command(CLI::App& parent, const GlobalOptions& global) {

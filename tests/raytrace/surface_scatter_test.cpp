@@ -35,6 +35,7 @@
 #include "raytrace/forward_path.h"
 #include "raytrace/material_map.h"
 #include "raytrace/particle_scatter.h"
+#include "raytrace/lens_test_problem.h"
 #include "raytrace/test_meshes.h"
 #include "raytrace/traced_lens.h"
 
@@ -184,22 +185,6 @@ TEST(SurfaceScatter, AimedDirectionsLandWhereTheyWereAimed) {
   }
 }
 
-PstProblem problem_of(const Scene& scene, const Receiver& receiver, const std::string& material, std::size_t first_lens_part) {
-  PstProblem p;
-  p.scene = &scene;
-  std::vector<std::string> names(scene.part_names().begin(),
-                                 scene.part_names().begin() + static_cast<std::ptrdiff_t>(scene.mesh_part_count()));
-  std::vector<MaterialRule> rules;
-  for (const char* pattern : {"lens_*", "barrel", "stop"}) rules.push_back(parse_material_rule(std::string(pattern) + "=absorber", "test"));
-  rules.push_back(parse_material_rule("*=" + material, "test"));
-  p.materials = assign_materials(rules, names);
-  for (std::size_t i = scene.mesh_part_count(); i < scene.part_count(); ++i)
-    p.materials.emplace_back(AbsorberScatter{}, "optical surface");
-  p.receiver = receiver;
-  p.first_lens_part = first_lens_part;
-  return p;
-}
-
 TEST(SurfaceScatter, TubeInFrontOfAScatteringPlaneHasTheLumpedClosedForm) {
   constexpr double kA = 0.005, kL = 0.04;
   const double n = bk7();
@@ -222,8 +207,8 @@ TEST(SurfaceScatter, TubeInFrontOfAScatteringPlaneHasTheLumpedClosedForm) {
   const double delta = std::min(0.5 * o.gap_m, 1e-4);
   for (const auto& part : lens.mechanics.parts) mesh.parts.push_back(part);
   const Scene scene(mesh, lens.surfaces);
-  const PstProblem problem = problem_of(scene, Receiver::traced_lens(kA, f, geometry::FocalMask::rectangle(hx, hy), lens.geometry),
-                                        "absorber", 2);
+  const PstProblem problem = test::lens_problem(scene, Receiver::traced_lens(kA, f, geometry::FocalMask::rectangle(hx, hy), lens.geometry),
+                                        "absorber", 2, "absorber");
   std::vector<SourceDirection> dirs;
   for (double t : {4.0, 6.0, 8.0, 10.0, 12.0}) dirs.push_back({deg_to_rad(t), 0.0});
   PstOptions options;
@@ -284,7 +269,7 @@ struct SingletRig {
     const double f = lens.efl_m;
     const Receiver receiver = Receiver::traced_lens(
         0.012, f, geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(1.5)), f * std::tan(deg_to_rad(3.0))), lens.geometry);
-    problem = problem_of(*scene, receiver, tube, first_lens_part);
+    problem = test::lens_problem(*scene, receiver, tube, first_lens_part, "absorber");
   }
   // The share of the two lens surfaces' scatter terms (lens_s1:…, lens_s2:…, after the scene's parts).
   double surface_share(const PstPoint& p) const {

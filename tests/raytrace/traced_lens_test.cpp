@@ -50,6 +50,7 @@
 #include "raytrace/forward_estimator.h"
 #include "raytrace/forward_path.h"
 #include "raytrace/material_map.h"
+#include "raytrace/lens_test_problem.h"
 #include "raytrace/test_meshes.h"
 
 namespace stray::raytrace {
@@ -84,25 +85,6 @@ optics::Prescription doublet() {
   p.surfaces.push_back(surface(0.06275, 0.004, glass("N-BK7"), 0.0127));
   p.surfaces.push_back(surface(-0.04571, 0.0025, glass("SF5"), 0.0127));
   p.surfaces.push_back(surface(-0.18888, 0.0971, optics::Material::air(), 0.0127));
-  return p;
-}
-
-PstProblem problem_of(const Scene& scene, const Receiver& receiver, const std::string& material,
-                      std::size_t first_lens_part, const std::string& lens_parts = "") {
-  PstProblem p;
-  p.scene = &scene;
-  std::vector<std::string> names(scene.part_names().begin(),
-                                 scene.part_names().begin() + static_cast<std::ptrdiff_t>(scene.mesh_part_count()));
-  std::vector<MaterialRule> rules;
-  if (!lens_parts.empty())
-    for (const char* pattern : {"lens_*", "barrel", "stop"})
-      rules.push_back(parse_material_rule(std::string(pattern) + "=" + lens_parts, "test"));
-  rules.push_back(parse_material_rule("*=" + material, "test"));
-  p.materials = assign_materials(rules, names);
-  for (std::size_t i = scene.mesh_part_count(); i < scene.part_count(); ++i)
-    p.materials.emplace_back(AbsorberScatter{}, "optical surface");
-  p.receiver = receiver;
-  p.first_lens_part = first_lens_part;
   return p;
 }
 
@@ -151,7 +133,7 @@ TEST(TracedLens, PlaneParallelPlateTransmissionAndGhosts) {
   const Scene scene(geometry::Mesh{}, plate_surfaces(n));
   const Receiver receiver = Receiver::traced_lens(0.012, 0.1, geometry::FocalMask::rectangle(0.012, 0.012),
                                                   Receiver::LensGeometry{-0.001, -0.05, 0.0});
-  const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
+  const PstProblem problem = test::lens_problem(scene, receiver, "absorber", scene.part_count());
   PstOptions options;
   options.paths_per_angle = 400'000;
   const PstCurve c = compute_pst(problem, std::vector<SourceDirection>{{0.0, 0.0}}, PstMethod::forward, options);
@@ -178,7 +160,7 @@ TEST(TracedLens, PlateGhostsBySplittingHaveTheirClosedForm) {
   const Scene scene(geometry::Mesh{}, plate_surfaces(n));
   const Receiver receiver =
       Receiver::traced_lens(0.012, 0.1, geometry::FocalMask::disk(0.0125), Receiver::LensGeometry{-0.001, -0.05, 0.0});
-  const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
+  const PstProblem problem = test::lens_problem(scene, receiver, "absorber", scene.part_count());
   // A beam of 12 mm radius (compute_pst's disk would cover the plate's bounding box, partly outside
   // it and the mask): every path lands inside the mask and scores the same but for the
   // roulette-sampled remainder.
@@ -253,7 +235,7 @@ TEST(TracedLens, GhostSplittingCutsTheGhostErrorThroughASinglet) {
   const double f = traced.efl_m;
   const Receiver receiver = Receiver::traced_lens(
       0.012, f, geometry::FocalMask::rectangle(f * std::tan(deg_to_rad(3.0)), f * std::tan(deg_to_rad(3.0))), traced.geometry);
-  const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
+  const PstProblem problem = test::lens_problem(scene, receiver, "absorber", scene.part_count());
   const SourceDirection dir{deg_to_rad(1.0), 0.0};
   PstOptions options;
   const std::uint64_t paths = 400'000;
@@ -291,7 +273,7 @@ void expect_rays_match_reference(const optics::Prescription& lens) {
     if (s.kind == OpticalSurface::Kind::interface) s.reflectance = 0.0;  // transmit every ray
   const Scene scene(geometry::Mesh{}, traced.surfaces);
   const Receiver receiver = Receiver::traced_lens(0.0127, traced.efl_m, geometry::FocalMask::disk(0.02), traced.geometry);
-  const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
+  const PstProblem problem = test::lens_problem(scene, receiver, "absorber", scene.part_count());
   const optics::ParaxialResult para = optics::analyse_paraxial(lens, kWavelength);
   double worst = 0.0;
   int arrived = 0;
@@ -334,7 +316,7 @@ TEST(TracedLens, OffAxisStarLandsAtTheChiefRayPoint) {
   const TracedLens traced = place_lens(lens, o, 0.0127);
   const Scene scene(geometry::Mesh{}, traced.surfaces);
   const Receiver receiver = Receiver::traced_lens(0.0127, traced.efl_m, geometry::FocalMask::disk(0.01), traced.geometry);
-  const PstProblem problem = problem_of(scene, receiver, "absorber", scene.part_count());
+  const PstProblem problem = test::lens_problem(scene, receiver, "absorber", scene.part_count());
   const double theta = deg_to_rad(1.0);
   FocalMapSpec spec;
   spec.cols = spec.rows = 200;
@@ -379,7 +361,7 @@ TEST(TracedLens, ForwardAndAdjointAgreeThroughAnUncoatedSingletWithItsBarrel) {
   // Black lens parts: the forward estimator's NEE then covers every scoring path (light scattered
   // inside the barrel reaches the detector only by BSDF sampling, a heavy tail that needs ~10× the
   // paths to reach the same error; the adjoint samples it well).
-  const PstProblem problem = problem_of(scene, receiver, "lambertian:0.3", first_lens_part, "absorber");
+  const PstProblem problem = test::lens_problem(scene, receiver, "lambertian:0.3", first_lens_part, "absorber");
   // tan θ·L > 2R for θ ≥ 14°: no direct light reaches the lens.
   const std::vector<SourceDirection> dirs{{deg_to_rad(16.0), 0.0}, {deg_to_rad(25.0), 0.0}, {deg_to_rad(40.0), 0.0}};
   PstOptions options;
@@ -421,7 +403,7 @@ TEST(TracedLens, BitIdenticalForAnyThreadCount) {
   for (const auto& part : traced.mechanics.parts) mesh.parts.push_back(part);
   const Scene scene(mesh, traced.surfaces);
   const Receiver receiver = Receiver::traced_lens(0.012, traced.efl_m, geometry::FocalMask::disk(0.004), traced.geometry);
-  const PstProblem problem = problem_of(scene, receiver, "lambertian:0.1", first_lens_part);
+  const PstProblem problem = test::lens_problem(scene, receiver, "lambertian:0.1", first_lens_part);
   PstOptions options;
   options.paths_per_angle = 5000;
   // 0.5°: direct light through the lens, split (K > 0) and reflected back into the tube.
