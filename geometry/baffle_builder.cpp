@@ -195,6 +195,35 @@ const std::vector<BaffleKeyInfo>& baffle_keys() {
   return keys;
 }
 
+bool baffle_key_is_integer(const std::string& key) { return key == "vanes" || key == "segments"; }
+
+std::optional<double> baffle_key_value(const BaffleSpec& s, const std::string& key) {
+  const std::map<std::string, std::function<std::optional<double>()>> get = {
+      {"radius_mm", [&] { return s.radius_m * kMToMm; }},
+      {"length_mm", [&] { return s.length_m * kMToMm; }},
+      {"wall_mm", [&] { return s.wall_m * kMToMm; }},
+      {"segments", [&] { return double(s.segments); }},
+      {"vanes", [&]() -> std::optional<double> { if (s.auto_vanes) return std::nullopt; return double(s.vane_count); }},
+      {"vane_aperture_mm", [&]() -> std::optional<double> { if (!s.vane_aperture_m) return std::nullopt; return *s.vane_aperture_m * kMToMm; }},
+      {"entrance_radius_mm", [&]() -> std::optional<double> { if (!s.entrance_radius_m) return std::nullopt; return *s.entrance_radius_m * kMToMm; }},
+      {"vane_thickness_mm", [&] { return s.vane_thickness_m * kMToMm; }},
+      {"bevel_angle_deg", [&] { return rad_to_deg(s.bevel_angle_rad); }},
+      {"tip_clearance_mm", [&] { return s.tip_clearance_m * kMToMm; }},
+      {"min_gap_mm", [&] { return s.min_gap_m * kMToMm; }},
+      {"exit_radius_mm", [&] { return s.exit_radius_m * kMToMm; }},
+      {"field_x_deg", [&] { return rad_to_deg(s.field_x_rad); }},
+      {"field_y_deg", [&] { return rad_to_deg(s.field_y_rad); }},
+      {"field_margin_deg", [&] { return rad_to_deg(s.field_margin_rad); }},
+      {"field_half_angle_deg", [&] { return rad_to_deg(s.field_half_angle_rad); }},
+      {"exclusion_angle_deg", [&] { return rad_to_deg(s.exclusion_angle_rad); }},
+      {"front_radius_mm", [&] { return s.front_radius_m * kMToMm; }},
+      {"front_length_mm", [&] { return s.front_length_m * kMToMm; }},
+  };
+  const auto it = get.find(key);
+  if (it == get.end()) return std::nullopt;
+  return it->second();
+}
+
 std::pair<std::string, std::string> split_setting(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) throw_input_error("--set '{}': expected KEY=VALUE", text);

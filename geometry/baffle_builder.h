@@ -53,6 +53,8 @@ struct BaffleKeyInfo {
   std::string presets;        // "tube vaned two-stage"
 };
 const std::vector<BaffleKeyInfo>& baffle_keys();
+// A whole-number key (vanes, segments): a design optimiser enumerates it instead of rounding.
+bool baffle_key_is_integer(const std::string& key);
 
 // All parameters in SI (m, rad). Defaults are the starmapper's (see baffle_defaults.md/README).
 struct BaffleSpec {
@@ -77,6 +79,9 @@ double field_half_diagonal_rad(double field_x_rad, double field_y_rad);
 // Parse `--set KEY=VALUE` settings over the preset's defaults. Throws InputError naming the key
 // for an unknown key, a key the preset does not use, a malformed or out-of-range value.
 BaffleSpec baffle_spec(BafflePreset preset, const std::vector<std::pair<std::string, std::string>>& settings);
+// The value of a numeric key in a spec, in the key's unit (mm, deg, count); none for a key left
+// `auto` (vanes, vane_aperture_mm, entrance_radius_mm) or unknown.
+std::optional<double> baffle_key_value(const BaffleSpec& spec, const std::string& key);
 // Split "KEY=VALUE" (InputError naming --set when there is no '=').
 std::pair<std::string, std::string> split_setting(const std::string& text);
 

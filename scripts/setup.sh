@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xplanet
   libopenmpi-dev openmpi-bin
+  libnlopt-cxx-dev
   clang-14 libfuzzer-14-dev
 )
 

@@ -11,7 +11,7 @@ ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)"
 /usr/bin/python3 "$here/scripts/check_layout.py"
 
 contract="$here/../shared/checks/cli_contract.py"
-sections=(baffle pst albedo starmap detect run bench optics)
+sections=(baffle pst albedo starmap detect run bench optics design)
 if [ -f "$contract" ]; then
   /usr/bin/python3 "$contract" "$build/app/stray" "${sections[@]}"
 else

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -243,6 +244,77 @@ nlohmann::json Scenario::to_json() const {
   for (const auto& [key, v] : values_)
     std::visit([&j, &k = key](const auto& x) { j[k] = x; }, v);  // clang 14: no capture of a binding
   return j;
+}
+
+namespace {
+
+// A scatter model with its relative `table:FILE` terms made absolute against `folder`.
+std::string absolute_tables(const std::string& model, const std::filesystem::path& folder) {
+  std::string out;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t plus = model.find('+', begin);
+    std::string piece = model.substr(begin, plus == std::string::npos ? std::string::npos : plus - begin);
+    if (piece.rfind("table:", 0) == 0) {
+      std::filesystem::path file = piece.substr(6);
+      if (file.is_relative() && !folder.empty()) piece = "table:" + (folder / file).string();
+    }
+    out += (begin ? "+" : "") + piece;
+    if (plus == std::string::npos) break;
+    begin = plus + 1;
+  }
+  return out;
+}
+
+std::string toml_number(double v) { return fmt::format("{}", v); }
+
+}  // namespace
+
+std::string Scenario::to_toml() const {
+  std::ostringstream out;
+  std::string section;
+  const std::filesystem::path folder = file_.empty() ? std::filesystem::path() : std::filesystem::absolute(file_).parent_path();
+  for (const auto& spec : scenario_schema()) {
+    if (!given(spec.path)) continue;
+    const auto dot = spec.path.rfind('.');
+    const std::string sec = spec.path.substr(0, dot), name = spec.path.substr(dot + 1);
+    if (sec != section) {
+      out << (section.empty() ? "" : "\n") << "[" << sec << "]\n";
+      section = sec;
+    }
+    const ScenarioValue& v = values_.at(spec.path);
+    std::string text;
+    if (const auto* d = std::get_if<double>(&v)) {
+      text = toml_number(*d);
+    } else if (const auto* i = std::get_if<long long>(&v)) {
+      text = std::to_string(*i);
+    } else if (const auto* str = std::get_if<std::string>(&v)) {
+      std::string value = *str;
+      if (spec.path == "baffle.mesh" || spec.path == "optics.lens_file" || spec.path == "earth.grid_file")
+        value = std::filesystem::absolute(path(spec.path)).string();
+      if (spec.path == "optics.lens_scatter" || spec.path == "optics.surface_scatter") value = absolute_tables(value, folder);
+      text = nlohmann::json(value).dump();
+    } else if (const auto* b = std::get_if<bool>(&v)) {
+      text = *b ? "true" : "false";
+    } else if (const auto* list = std::get_if<std::vector<double>>(&v)) {
+      std::vector<std::string> items;
+      for (double x : *list) items.push_back(toml_number(x));
+      text = fmt::format("[{}]", fmt::join(items, ", "));
+    } else if (const auto* strings = std::get_if<std::vector<std::string>>(&v)) {
+      text = nlohmann::json(*strings).dump();
+    } else {
+      std::vector<std::string> items;
+      for (const auto& [k, x] : std::get<std::map<std::string, std::string>>(v)) {
+        char* end = nullptr;
+        std::strtod(x.c_str(), &end);
+        const bool number = !x.empty() && end == x.c_str() + x.size();
+        items.push_back(fmt::format("{} = {}", k, number ? x : nlohmann::json(x).dump()));
+      }
+      text = fmt::format("{{{}}}", fmt::join(items, ", "));
+    }
+    out << name << " = " << text << "\n";
+  }
+  return out.str();
 }
 
 std::string scenario_reference() {

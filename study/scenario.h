@@ -67,6 +67,10 @@ class Scenario {
 
   const std::filesystem::path& file() const { return file_; }
   nlohmann::json to_json() const;  // every key and value, for summary.json
+  // The keys given (by the file or set) as a TOML document that loads back to the same scenario
+  // from any folder: file paths (baffle.mesh, optics.lens_file, earth.grid_file and the table:
+  // files of the scatter models) written absolute.
+  std::string to_toml() const;
 
  private:
   std::filesystem::path file_;

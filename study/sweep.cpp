@@ -21,6 +21,7 @@
 #include "raytrace/scene.h"
 #include "stray/version.h"
 #include "study/chain.h"
+#include "study/design_space.h"
 #include "study/range_parse.h"
 #include "study/run_setup.h"
 
@@ -67,30 +68,6 @@ const OpticsAxis* optics_axis(const std::string& key) {
   for (const auto& a : kOpticsAxes)
     if (key == a.key) return &a;
   return nullptr;
-}
-
-// `model` with the first parameter of each `term` set to `value`: "roughness:1,6+cl:300" with
-// (cl, 500) gives "roughness:1,6+cl:500".
-std::string with_term_parameter(const std::string& model, const std::string& term, double value) {
-  std::vector<std::string> pieces;
-  bool found = false;
-  if (model != "none") {
-    std::size_t begin = 0;
-    while (true) {
-      const std::size_t plus = model.find('+', begin);
-      std::string piece = model.substr(begin, plus == std::string::npos ? std::string::npos : plus - begin);
-      if (piece.rfind(term + ":", 0) == 0) {
-        const std::size_t comma = piece.find(',');
-        piece = fmt::format("{}:{}{}", term, value, comma == std::string::npos ? "" : piece.substr(comma));
-        found = true;
-      }
-      pieces.push_back(piece);
-      if (plus == std::string::npos) break;
-      begin = plus + 1;
-    }
-  }
-  if (!found) pieces.push_back(fmt::format("{}:{}", term, value));
-  return fmt::format("{}", fmt::join(pieces, "+"));
 }
 
 }  // namespace
