@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command_registry.h"
+#include "raytrace/block_runner.h"
 #include "app/lens_options.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -49,6 +51,7 @@ struct PstOptionsCli {
   double focal_length_mm = kDefaultFocalLengthMm;
   double slit_width_deg = 0.0;  // 0: from B = 0.54 deg²
   std::uint64_t rays = 100'000;
+  double target_rel_err = 0.0;  // 0: none
   int max_order = 6;
   int max_ghost_order = 2;
   bool json = false;
@@ -68,6 +71,7 @@ struct PstJob {
   raytrace::PstMethod method = raytrace::PstMethod::forward;
   std::vector<double> angles_deg, azimuths_deg;
   std::uint64_t rays = 0;
+  double target_rel_err = 0.0;
   int max_order = 0;
   int max_ghost_order = 2;
   double aperture_radius_mm = 0.0, focal_length_mm = 0.0;
@@ -112,6 +116,7 @@ PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const cha
   job.angles_deg = study::parse_range(o.angles, "--angles", 100'000);
   job.azimuths_deg = {o.azimuth_deg};
   job.rays = o.rays;
+  job.target_rel_err = o.target_rel_err;
   job.max_order = o.max_order;
   job.max_ghost_order = o.max_ghost_order;
   job.aperture_radius_mm = o.aperture_radius_mm;
@@ -170,6 +175,7 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   job.angles_deg = given("--angles") ? study::parse_range(o.angles, "--angles", 100'000) : setup.angles_deg;
   job.azimuths_deg = given("--azimuth-deg") ? std::vector<double>{o.azimuth_deg} : setup.azimuths_deg;
   job.rays = given("--rays") ? o.rays : setup.pst_options.paths_per_angle;
+  job.target_rel_err = given("--target-rel-err") ? o.target_rel_err : setup.pst_options.target_rel_err;
   job.max_order = given("--max-order") ? o.max_order : setup.pst_options.max_order;
   job.max_ghost_order = given("--max-ghost-order") ? o.max_ghost_order : setup.pst_options.max_ghost_order;
   job.aperture_radius_mm = given("--aperture-radius-mm") ? o.aperture_radius_mm : scenario.number("optics.aperture_radius_mm");
@@ -229,6 +235,8 @@ nlohmann::json json_of(const raytrace::PstCurve& curve, const PstJob& job, const
   nlohmann::json j = {{"receiver", curve.receiver},
                       {"method", curve.method},
                       {"rays", curve.paths_per_angle},
+                      {"target_rel_err", curve.target_rel_err > 0 ? nlohmann::json(curve.target_rel_err) : nlohmann::json(nullptr)},
+                      {"target_reached", curve.target_reached},
                       {"seed", seed},
                       {"seconds", seconds},
                       {"max_order", job.max_order},
@@ -309,6 +317,7 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
   const std::vector<raytrace::SourceDirection> directions = study::source_directions(job.angles_deg, job.azimuths_deg);
   raytrace::PstOptions options;
   options.paths_per_angle = job.rays;
+  options.target_rel_err = job.target_rel_err;
   options.max_order = job.max_order;
   options.max_ghost_order = job.max_ghost_order;
   options.seed = global.seed;
@@ -322,7 +331,17 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
   });
   study::label_points(curve, job.angles_deg, job.azimuths_deg);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  log_info("pst: {:.3g} s ({:.3g} paths/s)", seconds, static_cast<double>(job.rays * directions.size()) / seconds);
+  log_info("pst: {:.3g} s ({:.3g} paths/s)", seconds, static_cast<double>(curve.paths_per_angle * directions.size()) / seconds);
+  if (job.target_rel_err > 0) {
+    double worst = 0;
+    for (const auto& p : curve.points) worst = std::max(worst, p.pst.mean > 0 ? p.pst.std_error / p.pst.mean : std::numeric_limits<double>::infinity());
+    if (curve.target_reached)
+      log_info("pst: target relative error {:g} reached after {} of at most {} paths per angle (worst point {:.3g})",
+               job.target_rel_err, curve.paths_per_angle, job.rays, worst);
+    else
+      log_warn("pst: target relative error {:g} not reached with {} paths per angle (worst point {:.3g}; raise --rays)",
+               job.target_rel_err, curve.paths_per_angle, worst);
+  }
 
   const nlohmann::json j = json_of(curve, job, scene, problem.materials, o.scenario, global.seed, seconds);
   if (!o.out.empty()) {
@@ -381,6 +400,11 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--focal-length-mm", o->focal_length_mm, "Focal length f of the ideal lens, mm (our default choice; --scenario: optics.focal_length_mm)")
       ->capture_default_str();
+  cmd->add_option("--target-rel-err", o->target_rel_err,
+                  fmt::format("Stop once every angle's PST has a 1 sigma of at most this fraction of itself (checked after "
+                              "each chunk of {} paths per angle; --rays is then the most traced; --scenario: default "
+                              "pst.target_rel_err)", raytrace::kBlocksPerChunk * raytrace::kPathsPerBlock))
+      ->check(CLI::Range(1e-6, 1.0));
   cmd->add_option("--rays", o->rays, "Paths per angle (--scenario: default pst.rays)")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000'000}))
       ->capture_default_str();
   cmd->add_option("--method", o->method,

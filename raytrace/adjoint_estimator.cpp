@@ -4,18 +4,15 @@
 #include <cmath>
 #include <span>
 
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
-
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/units.h"
 #include "core/work_share.h"
-#include "raytrace/forward_estimator.h"
 #include "raytrace/forward_path.h"
 #include "raytrace/scatter_frame.h"
 #include "raytrace/simple_scatter.h"
-#include "raytrace/tally_reduce.h"
+#include "raytrace/block_runner.h"
+#include "raytrace/forward_estimator.h"
 
 namespace stray::raytrace {
 namespace {
@@ -61,6 +58,27 @@ Start start_on_receiver(const PstProblem& problem, Rng& rng) {
   return s;
 }
 
+// The adjoint's scattered estimate `point` combined with the forward pass's direct part `d`.
+PstPoint combine_parts(PstPoint point, const PstPoint& d) {
+    // Combine with the forward direct part (independent estimates: variances add).
+    point.direct = d.direct;
+    const Estimate adjoint_scattered = point.scattered;
+    point.scattered.mean += d.scattered.mean;  // zero but through a traced lens
+    point.scattered.std_error = std::hypot(point.scattered.std_error, d.scattered.std_error);
+    point.by_order[0] = d.direct.mean;
+    for (std::size_t k = 1; k < point.by_order.size() && k < d.by_order.size(); ++k) point.by_order[k] += d.by_order[k];
+    for (std::size_t k = 0; k < point.by_part.size(); ++k) point.by_part[k].second += d.by_part[k].second;
+    for (std::size_t k = 0; k < point.by_mechanism.size(); ++k) point.by_mechanism[k] += d.by_mechanism[k];
+    // The forward pass's direct and scattered parts come from the same paths (correlated): its
+    // total's error, then the independent adjoint part.
+    point.pst.mean = d.pst.mean + adjoint_scattered.mean;
+    point.pst.std_error = std::hypot(d.pst.std_error, adjoint_scattered.std_error);
+    point.energy = d.energy;
+    point.truncated_fraction = 0.0;
+    return point;
+}
+
+
 }  // namespace
 
 PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirection> directions,
@@ -93,20 +111,24 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   } else {
     direct_options.max_order = 0;
   }
-  const PstCurve direct = estimate_forward(problem, directions, direct_options, receiver.traced());
+  const ForwardBlocks direct(problem, directions, direct_options, receiver.traced());
 
-  // Scattered light: adjoint paths, block tallies of n_dirs each (tally of direction j in block b
-  // at b·n_dirs + j). Under MPI this rank traces only the blocks it owns (core/work_share.h).
-  const WorkShare& share = work_share();
-  const std::size_t owned_blocks = share.owned_count(n_blocks);
-  std::vector<Tally> blocks(n_blocks * n_dirs, Tally(options.max_order, parts));
-  std::atomic<std::size_t> done{0};
-  tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, n_blocks, 1), [&](const tbb::blocked_range<std::uint64_t>& range) {
-    std::vector<double> scores(n_dirs);
-    for (std::uint64_t block = range.begin(); block != range.end(); ++block) {
-      if (!share.owns(block)) continue;
-      throw_if_stopped();
-      std::span<Tally> tallies(blocks.data() + block * n_dirs, n_dirs);
+  // Every block: the forward pass's paths of that block for every direction (slots [0, n_dirs)),
+  // then the adjoint paths of that block (slots [n_dirs, 2 n_dirs)), scheduled by
+  // raytrace/block_runner.h (chunks merged in block order: bit-identical for any thread or rank
+  // count, memory bounded by a chunk).
+  std::vector<Tally> totals;
+  for (std::size_t j = 0; j < n_dirs; ++j) totals.emplace_back(direct_options.max_order, parts);
+  for (std::size_t j = 0; j < n_dirs; ++j) totals.emplace_back(options.max_order, parts);
+  BlockRun run;
+  run.n_blocks = n_blocks;
+  run.slots = 2 * n_dirs;
+  run.progress = options.progress;
+  run.trace = [&](std::uint64_t block, std::size_t, std::span<Tally> slot_tallies) {
+    for (std::size_t j = 0; j < n_dirs; ++j) direct.trace(j, block, slot_tallies[j]);
+    std::span<Tally> tallies = slot_tallies.subspan(n_dirs, n_dirs);
+    {
+      std::vector<double> scores(n_dirs);
       const std::uint64_t first = block * kPathsPerBlock, last = std::min(n_paths, first + kPathsPerBlock);
       for (std::uint64_t path = first; path < last; ++path) {
         Rng rng(options.seed, kAdjointStream, path);
@@ -205,40 +227,30 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
         }
         for (std::size_t j = 0; j < n_dirs; ++j) tallies[j].add_path(PathScore{0.0, scores[j]});
       }
-      const std::size_t finished = ++done;
-      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(owned_blocks));
     }
-  });
-  sum_tallies_across_ranks(blocks);
+  };
+  auto finish = [&](std::span<const Tally> t) {
+    std::vector<PstPoint> points;
+    for (std::size_t j = 0; j < n_dirs; ++j)
+      points.push_back(combine_parts(finalize(t[n_dirs + j], rad_to_deg(directions[j].theta_rad),
+                                              rad_to_deg(directions[j].psi_rad), problem.tally_part_names()),
+                                     finalize(t[j], rad_to_deg(directions[j].theta_rad),
+                                              rad_to_deg(directions[j].psi_rad), problem.tally_part_names())));
+    return points;
+  };
+  if (options.target_rel_err > 0)
+    run.enough = [&](std::span<const Tally> t, std::uint64_t) { return relative_error_reached(finish(t), options.target_rel_err); };
+  const std::uint64_t blocks = n_dirs ? run_blocks(run, totals) : 0;
 
   PstCurve curve;
   curve.receiver = receiver.name();
   curve.method = "adjoint";
-  curve.paths_per_angle = n_paths;
-  for (std::size_t j = 0; j < n_dirs; ++j) {
-    Tally total(options.max_order, parts);
-    for (std::uint64_t b = 0; b < n_blocks; ++b) total.merge(blocks[b * n_dirs + j]);
-    PstPoint point = finalize(total, rad_to_deg(directions[j].theta_rad), rad_to_deg(directions[j].psi_rad),
-                              problem.tally_part_names());
-    // Combine with the forward direct part (independent estimates: variances add).
-    const PstPoint& d = direct.points[j];
-    point.direct = d.direct;
-    const Estimate adjoint_scattered = point.scattered;
-    point.scattered.mean += d.scattered.mean;  // zero but through a traced lens
-    point.scattered.std_error = std::hypot(point.scattered.std_error, d.scattered.std_error);
-    point.by_order[0] = d.direct.mean;
-    for (std::size_t k = 1; k < point.by_order.size() && k < d.by_order.size(); ++k) point.by_order[k] += d.by_order[k];
-    for (std::size_t k = 0; k < point.by_part.size(); ++k) point.by_part[k].second += d.by_part[k].second;
-    for (std::size_t k = 0; k < point.by_mechanism.size(); ++k) point.by_mechanism[k] += d.by_mechanism[k];
-    // The forward pass's direct and scattered parts come from the same paths (correlated): its
-    // total's error, then the independent adjoint part.
-    point.pst.mean = d.pst.mean + adjoint_scattered.mean;
-    point.pst.std_error = std::hypot(d.pst.std_error, adjoint_scattered.std_error);
-    point.energy = d.energy;
-    point.truncated_fraction = 0.0;
-    curve.points.push_back(std::move(point));
-  }
+  curve.paths_per_angle = std::min(n_paths, blocks * kPathsPerBlock);
+  curve.points = finish(totals);
+  curve.target_rel_err = options.target_rel_err;
+  curve.target_reached = options.target_rel_err > 0 && relative_error_reached(curve.points, options.target_rel_err);
   return curve;
 }
+
 
 }  // namespace stray::raytrace

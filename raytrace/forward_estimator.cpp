@@ -14,6 +14,7 @@
 #include "core/interrupt.h"
 #include "core/units.h"
 #include "core/work_share.h"
+#include "raytrace/block_runner.h"
 #include "raytrace/forward_path.h"
 #include "raytrace/scatter_frame.h"
 #include "raytrace/tally_reduce.h"
@@ -302,84 +303,77 @@ PstPoint estimate_forward_mixture(const PstProblem& problem, std::span<const Sou
   STRAY_CHECK(problem.materials.size() == problem.scene->part_count());
   STRAY_CHECK(options.max_order >= 0);
   const MixtureSource source(problem, directions, weights);
-  const std::size_t parts = problem.tally_part_count();
   const std::uint64_t n_paths = options.paths_per_angle;
-  const std::size_t n_blocks = static_cast<std::size_t>((n_paths + kPathsPerBlock - 1) / kPathsPerBlock);
-  // Under MPI this rank traces only the blocks it owns (core/work_share.h).
-  const WorkShare& share = work_share();
-  const std::size_t owned = share.owned_count(n_blocks);
-  std::vector<Tally> block_tallies(n_blocks, Tally(options.max_order, parts));
-  std::atomic<std::size_t> done{0};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks, 1), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t block = range.begin(); block != range.end(); ++block) {
-      if (!share.owns(block)) continue;
-      const std::uint64_t first = block * kPathsPerBlock;
-      const std::uint64_t last = std::min(n_paths, first + kPathsPerBlock);
-      trace_forward_mixture_paths(problem, source, first, last, options, block_tallies[block], nullptr);
-      const std::size_t finished = ++done;
-      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(owned));
-    }
-  });
-  sum_tallies_across_ranks(block_tallies);
-  Tally sum(options.max_order, parts);
-  for (const Tally& t : block_tallies) sum.merge(t);
+  Tally sum(options.max_order, problem.tally_part_count());
+  BlockRun run;
+  run.n_blocks = (n_paths + kPathsPerBlock - 1) / kPathsPerBlock;
+  run.progress = options.progress;
+  run.trace = [&](std::uint64_t block, std::size_t, std::span<Tally> tally) {
+    const std::uint64_t first = block * kPathsPerBlock, last = std::min(n_paths, first + kPathsPerBlock);
+    trace_forward_mixture_paths(problem, source, first, last, options, tally[0], nullptr);
+  };
+  run_blocks(run, std::span<Tally>(&sum, 1));
   return finalize(sum, 0.0, 0.0, problem.tally_part_names());
+}
+
+ForwardBlocks::ForwardBlocks(const PstProblem& problem, std::span<const SourceDirection> directions,
+                             const PstOptions& options, bool next_event_estimation)
+    : problem_(problem), options_(options), nee_(next_event_estimation) {
+  STRAY_CHECK(problem.scene != nullptr);
+  STRAY_CHECK(problem.materials.size() == problem.scene->part_count());
+  STRAY_CHECK(options.max_order >= 0);
+  sources_.reserve(directions.size());
+  for (const auto& d : directions)
+    sources_.emplace_back(d, problem.scene->vertices_m(), problem.receiver.aperture_radius_m());
+}
+
+void ForwardBlocks::trace(std::size_t angle, std::uint64_t block, Tally& tally) const {
+  const CollimatedSource& source = sources_[angle];
+  const PathContext context{problem_, options_, nee_, nee_ && options_.multiple_importance,
+                            source.disk_area_m2() / problem_.receiver.averaging_area_m2()};
+  const std::uint64_t first = block * kPathsPerBlock;
+  const std::uint64_t last = std::min(options_.paths_per_angle, first + kPathsPerBlock);
+  for (std::uint64_t path = first; path < last; ++path) {
+    Rng rng(options_.seed, angle, path);
+    const Ray start = source.sample(rng);
+    trace_path(context, start, rng, tally);
+  }
+}
+
+bool relative_error_reached(std::span<const PstPoint> points, double target) {
+  return std::all_of(points.begin(), points.end(),
+                     [&](const PstPoint& p) { return p.pst.mean > 0 && p.pst.std_error <= target * p.pst.mean; });
 }
 
 PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirection> directions,
                           const PstOptions& options, bool next_event_estimation) {
-  STRAY_CHECK(problem.scene != nullptr);
-  STRAY_CHECK(problem.materials.size() == problem.scene->part_count());
-  STRAY_CHECK(options.max_order >= 0);
-  const std::size_t parts = problem.tally_part_count();
-  const std::uint64_t n_paths = options.paths_per_angle;
-  const std::uint64_t blocks_per_angle = (n_paths + kPathsPerBlock - 1) / kPathsPerBlock;
-  const std::size_t n_tasks = directions.size() * blocks_per_angle;
-
-  std::vector<CollimatedSource> sources;
-  sources.reserve(directions.size());
-  for (const auto& d : directions)
-    sources.emplace_back(d, problem.scene->vertices_m(), problem.receiver.aperture_radius_m());
-
-  // Under MPI this rank traces only the tasks (angle, block) it owns (core/work_share.h).
-  const WorkShare& share = work_share();
-  const std::size_t owned = share.owned_count(n_tasks);
-  std::vector<Tally> block_tallies(n_tasks, Tally(options.max_order, parts));
-  std::atomic<std::size_t> done{0};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_tasks, 1), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t task = range.begin(); task != range.end(); ++task) {
-      if (!share.owns(task)) continue;
-      throw_if_stopped();
-      const std::size_t angle = task / blocks_per_angle;
-      const std::uint64_t block = task % blocks_per_angle;
-      const CollimatedSource& source = sources[angle];
-      const PathContext context{problem, options, next_event_estimation,
-                                next_event_estimation && options.multiple_importance,
-                                source.disk_area_m2() / problem.receiver.averaging_area_m2()};
-      Tally& tally = block_tallies[task];
-      const std::uint64_t first = block * kPathsPerBlock;
-      const std::uint64_t last = std::min(n_paths, first + kPathsPerBlock);
-      for (std::uint64_t path = first; path < last; ++path) {
-        Rng rng(options.seed, angle, path);
-        const Ray start = source.sample(rng);
-        trace_path(context, start, rng, tally);
-      }
-      const std::size_t finished = ++done;
-      if (options.progress) options.progress(static_cast<double>(finished) / static_cast<double>(owned));
-    }
-  });
-  sum_tallies_across_ranks(block_tallies);
+  const ForwardBlocks tracer(problem, directions, options, next_event_estimation);
+  const std::size_t n_dirs = directions.size();
+  auto finish = [&](std::span<const Tally> totals) {
+    std::vector<PstPoint> points;
+    for (std::size_t angle = 0; angle < n_dirs; ++angle)
+      points.push_back(finalize(totals[angle], rad_to_deg(directions[angle].theta_rad),
+                                rad_to_deg(directions[angle].psi_rad), problem.tally_part_names()));
+    return points;
+  };
+  std::vector<Tally> totals(n_dirs, Tally(options.max_order, problem.tally_part_count()));
+  BlockRun run;
+  run.n_blocks = (options.paths_per_angle + kPathsPerBlock - 1) / kPathsPerBlock;
+  run.slots = n_dirs;
+  run.task_per_slot = true;
+  run.progress = options.progress;
+  run.trace = [&](std::uint64_t block, std::size_t angle, std::span<Tally> tally) { tracer.trace(angle, block, tally[0]); };
+  if (options.target_rel_err > 0)
+    run.enough = [&](std::span<const Tally> t, std::uint64_t) { return relative_error_reached(finish(t), options.target_rel_err); };
+  const std::uint64_t blocks = n_dirs ? run_blocks(run, totals) : 0;
 
   PstCurve curve;
   curve.receiver = problem.receiver.name();
   curve.method = next_event_estimation ? "forward" : "forward-analog";
-  curve.paths_per_angle = n_paths;
-  for (std::size_t angle = 0; angle < directions.size(); ++angle) {
-    Tally total(options.max_order, parts);
-    for (std::uint64_t b = 0; b < blocks_per_angle; ++b) total.merge(block_tallies[angle * blocks_per_angle + b]);
-    curve.points.push_back(finalize(total, rad_to_deg(directions[angle].theta_rad),
-                                    rad_to_deg(directions[angle].psi_rad), problem.tally_part_names()));
-  }
+  curve.paths_per_angle = std::min(options.paths_per_angle, blocks * kPathsPerBlock);
+  curve.points = finish(totals);
+  curve.target_rel_err = options.target_rel_err;
+  curve.target_reached = options.target_rel_err > 0 && relative_error_reached(curve.points, options.target_rel_err);
   return curve;
 }
 

@@ -26,12 +26,33 @@
 
 #include <Eigen/Core>
 
+#include "raytrace/collimated_source.h"
 #include "raytrace/pst_problem.h"
+#include "raytrace/pst_tally.h"
 
 namespace stray::raytrace {
 
 PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirection> directions,
                           const PstOptions& options, bool next_event_estimation);
+
+// The forward paths of one block of one source direction, as estimate_forward traces them
+// (raytrace/block_runner.h schedules the blocks); shared with the adjoint's forward pass.
+class ForwardBlocks {
+ public:
+  ForwardBlocks(const PstProblem& problem, std::span<const SourceDirection> directions, const PstOptions& options,
+                bool next_event_estimation);
+  void trace(std::size_t angle, std::uint64_t block, Tally& tally) const;
+
+ private:
+  const PstProblem& problem_;
+  const PstOptions& options_;
+  bool nee_;
+  std::vector<CollimatedSource> sources_;
+};
+
+// The trigger of PstOptions::target_rel_err: every point has a positive PST whose 1σ is at most
+// `target` of it.
+bool relative_error_reached(std::span<const PstPoint> points, double target);
 
 // A mixture of collimated sources (an extended source such as the Earth, seen as many small
 // cells): estimates Σ_k w_k·PST(s_k) in one forward run of options.paths_per_angle paths with

@@ -91,13 +91,18 @@ struct PstOptions {
   int max_ghost_order = 2;
   // Called from worker threads with the fraction of work done (0..1); may be empty.
   std::function<void(double)> progress;
+  // > 0: stop after the first chunk of blocks (raytrace/block_runner.h) at which every direction's
+  // PST has a 1σ of at most this fraction of itself; paths_per_angle is then the most traced.
+  double target_rel_err = 0.0;
 };
 
 struct PstCurve {
   std::string receiver;
   std::string method;
-  std::uint64_t paths_per_angle = 0;
+  std::uint64_t paths_per_angle = 0;  // traced (fewer than asked when the target stopped the run)
   std::vector<PstPoint> points;  // one per SourceDirection, in order
+  double target_rel_err = 0.0;   // the trigger asked (0: none)
+  bool target_reached = false;
 };
 
 // Paths per block: scores are summed per block and blocks merged in block order, so the result

@@ -56,6 +56,8 @@ struct Tally {
 
   void add_path(const PathScore& s);
   void merge(const Tally& o);
+  // An empty tally of the same shape (orders, parts).
+  Tally zeroed() const { return Tally(static_cast<int>(by_order.size()) - 1, by_part.size()); }
 };
 
 // Mean, 1σ standard error of the mean, relative error of one estimate.

@@ -153,6 +153,7 @@ void setup_pst(RunSetup& r, std::uint64_t seed) {
   if (r.azimuths_deg.empty()) key_error(s, "pst.azimuths_deg", "give at least one azimuth");
   r.method = s.string("pst.method") == "adjoint" ? raytrace::PstMethod::adjoint : raytrace::PstMethod::forward;
   r.pst_options.paths_per_angle = static_cast<std::uint64_t>(s.integer("pst.rays"));
+  if (s.has("pst.target_rel_err")) r.pst_options.target_rel_err = s.number("pst.target_rel_err");
   r.pst_options.max_order = static_cast<int>(s.integer("pst.max_order"));
   r.pst_options.max_ghost_order = static_cast<int>(s.integer("pst.max_ghost_order"));
   r.pst_options.seed = seed;

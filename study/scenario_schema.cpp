@@ -4,6 +4,10 @@
 // the docs/model.md §2 albedo reference case, a 500 km orbit.
 #include "study/scenario.h"
 
+#include <fmt/format.h>
+
+#include "raytrace/block_runner.h"
+
 namespace stray::study {
 namespace {
 KeySpec key(std::string path, KeyKind kind, std::string default_toml, std::string unit, std::string help,
@@ -47,6 +51,7 @@ const std::vector<KeySpec>& scenario_schema() {
       key("pst.azimuths_deg", K::number_list, "[0.0]", "deg", "Source azimuths psi about the boresight (one value: the curve is taken as axially symmetric)", -360, 360),
       key("pst.method", K::string, "\"adjoint\"", "", "PST estimator (adjoint: one set of backward paths gives every angle)", -1e308, 1e308, {"forward", "adjoint"}),
       key("pst.rays", K::integer, "500000", "", "Paths per receiver (adjoint) or per angle (forward)", 1, 1e12),
+      key("pst.target_rel_err", K::number, "", "", fmt::format("Stop a PST curve once every angle's 1 sigma is at most this fraction of its PST (checked after each chunk of {} paths per angle; rays is then the most traced)", raytrace::kBlocksPerChunk * raytrace::kPathsPerBlock), 1e-6, 1),
       key("pst.max_order", K::integer, "6", "", "Maximum scatter order traced (the truncated power is reported)", 1, 100),
       key("pst.max_ghost_order", K::integer, "2", "", "Traced lens: reflections up to which direct light splits at Fresnel and detector reflections (ghosts in every path; 0: roulette only)", 0, 20),
       key("pst.exclusion_angle_deg", K::number, "", "deg", "Exclusion angle where the report quotes the PST; default: the generator's exclusion_angle_deg (required with a mesh file)", 0, 180),

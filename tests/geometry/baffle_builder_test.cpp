@@ -8,7 +8,10 @@
 // the default field half-angle is the half-diagonal of the 6° × 3° field plus the 0.5° margin,
 // atan(√(tan²3° + tan²1.5°)) + 0.5° ≈ 3.853°. Bad keys and values throw InputError naming the key.
 #include <cmath>
+#include <optional>
 #include <set>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
@@ -142,5 +145,30 @@ TEST(BaffleBuilder, KeysListedWithUnitsAndDefaults) {
     EXPECT_TRUE(listed.count(key)) << key;
 }
 
+}  // namespace
+}  // namespace stray::geometry
+
+// baffle_key_value reads back what --set wrote, in the key's unit, for every numeric key of
+// every preset (a key added without a reader fails here); `auto` keys have no value.
+namespace stray::geometry {
+namespace {
+TEST(BaffleBuilder, EveryKeyReadsBackWhatWasSet) {
+  for (BafflePreset preset : {BafflePreset::tube, BafflePreset::vaned, BafflePreset::two_stage}) {
+    const BaffleSpec defaults = baffle_spec(preset, {});
+    EXPECT_FALSE(baffle_key_value(defaults, "vanes").has_value());  // auto
+    EXPECT_FALSE(baffle_key_value(defaults, "vane_aperture_mm").has_value());
+    for (const auto& key : baffle_keys()) {
+      if ((" " + key.presets + " ").find(std::string(" ") + preset_name(preset) + " ") == std::string::npos) continue;
+      const std::optional<double> before = baffle_key_value(defaults, key.name);
+      const double target = key.name == "vanes" ? 5.0 : before ? *before * 1.01 + (baffle_key_is_integer(key.name) ? 1 : 0) : 40.0;
+      const std::string text = baffle_key_is_integer(key.name) ? fmt::format("{}", std::lround(target)) : fmt::format("{}", target);
+      const BaffleSpec set = baffle_spec(preset, {{key.name, text}});
+      const std::optional<double> after = baffle_key_value(set, key.name);
+      ASSERT_TRUE(after.has_value()) << key.name;
+      EXPECT_NEAR(*after, std::stod(text), 1e-9 * std::abs(std::stod(text))) << preset_name(preset) << " " << key.name;
+    }
+  }
+  EXPECT_FALSE(baffle_key_value(baffle_spec(BafflePreset::vaned, {}), "no_such_key").has_value());
+}
 }  // namespace
 }  // namespace stray::geometry
