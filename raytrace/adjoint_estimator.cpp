@@ -117,9 +117,9 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   // then the adjoint paths of that block (slots [n_dirs, 2 n_dirs)), scheduled by
   // raytrace/block_runner.h (chunks merged in block order: bit-identical for any thread or rank
   // count, memory bounded by a chunk).
-  std::vector<Tally> totals;
-  for (std::size_t j = 0; j < n_dirs; ++j) totals.emplace_back(direct_options.max_order, parts);
-  for (std::size_t j = 0; j < n_dirs; ++j) totals.emplace_back(options.max_order, parts);
+  // Every slot has the adjoint's shape: one flat layout for the sum over MPI ranks (the forward
+  // pass leaves the orders above its own max_order at zero).
+  std::vector<Tally> totals(2 * n_dirs, Tally(options.max_order, parts));
   BlockRun run;
   run.n_blocks = n_blocks;
   run.slots = 2 * n_dirs;

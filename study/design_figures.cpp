@@ -53,10 +53,9 @@ std::optional<Figure1s> continuous_required_elevation(const std::vector<AlbedoCa
   auto ln = [](double e) { return std::log(std::max(e, 1e-300)); };
   const double la = ln(ca.exit.irradiance_w_m2), lb = ln(cb.exit.irradiance_w_m2), lr = std::log(requirement_w_m2);
   const double span = cb.elevation_deg - ca.elevation_deg;
-  const double lo = row.front()->elevation_deg - 2 * (row[1]->elevation_deg - row[0]->elevation_deg);
-  const double hi = row.back()->elevation_deg + 2 * (row[n - 1]->elevation_deg - row[n - 2]->elevation_deg);
+  constexpr double lo = -90.0, hi = 90.0;  // elevations there are
   Figure1s f;
-  if (!(la > lb)) {  // flat or rising: no line to follow; the bracket's end (or two steps beyond the grid)
+  if (!(la > lb)) {  // flat or rising: no line to follow; the bracket's upper end (or the zenith)
     f.value = k == 0 ? row.front()->elevation_deg : k == n ? hi : cb.elevation_deg;
     return f;
   }

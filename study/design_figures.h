@@ -10,8 +10,8 @@
 //                             linearly in φ between the grid elevations that bracket the
 //                             requirement; below the grid's lowest elevation when all meet it
 //                             (extrapolated from the two lowest), above its highest when none
-//                             does (extrapolated from the two highest). Its 1σ propagates the
-//                             1σ of the two E_exit values used.
+//                             does (extrapolated from the two highest), within ±90°. Its 1σ
+//                             propagates the 1σ of the two E_exit values used.
 //   length_mm, outer_radius_mm, wall_area_cm2   the mesh's extent along z, its largest distance
 //                             from the axis, half its surface area (mass proxy)
 // The same seed gives the same paths to every design (common random numbers), so two designs

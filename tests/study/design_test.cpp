@@ -56,9 +56,10 @@ TEST(DesignFigures, RequiredElevationIsTheExactCrossingOfALogLinearIrradiance) {
     EXPECT_NEAR(f->value, phi_true, 1e-9) << phi_true;
     EXPECT_GT(f->err, 0.0);
   }
-  // More than two grid steps beyond the grid: clamped there.
-  EXPECT_NEAR(continuous_required_elevation(cases, 500, e0 * std::exp(-k * 60))->value, 45.0, 1e-9);
-  EXPECT_NEAR(continuous_required_elevation(cases, 500, e0 * std::exp(-k * 0))->value, 10.0, 1e-9);
+  // Far beyond the grid the line still holds, up to the zenith.
+  EXPECT_NEAR(continuous_required_elevation(cases, 500, e0 * std::exp(-k * 75))->value, 75.0, 1e-9);
+  EXPECT_NEAR(continuous_required_elevation(cases, 500, e0 * std::exp(-k * 0))->value, 0.0, 1e-9);
+  EXPECT_NEAR(continuous_required_elevation(cases, 500, e0 * std::exp(-k * 200))->value, 90.0, 1e-9);
   EXPECT_FALSE(continuous_required_elevation(cases, 700, 1e-6).has_value());  // no such altitude
 }
 
