@@ -3,7 +3,6 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -334,7 +333,8 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
   log_info("pst: {:.3g} s ({:.3g} paths/s)", seconds, static_cast<double>(curve.paths_per_angle * directions.size()) / seconds);
   if (job.target_rel_err > 0) {
     double worst = 0;
-    for (const auto& p : curve.points) worst = std::max(worst, p.pst.mean > 0 ? p.pst.std_error / p.pst.mean : std::numeric_limits<double>::infinity());
+    for (const auto& p : curve.points)
+      if (p.pst.mean > 0) worst = std::max(worst, p.pst.std_error / p.pst.mean);
     if (curve.target_reached)
       log_info("pst: target relative error {:g} reached after {} of at most {} paths per angle (worst point {:.3g})",
                job.target_rel_err, curve.paths_per_angle, job.rays, worst);

@@ -342,7 +342,7 @@ void ForwardBlocks::trace(std::size_t angle, std::uint64_t block, Tally& tally) 
 
 bool relative_error_reached(std::span<const PstPoint> points, double target) {
   return std::all_of(points.begin(), points.end(),
-                     [&](const PstPoint& p) { return p.pst.mean > 0 && p.pst.std_error <= target * p.pst.mean; });
+                     [&](const PstPoint& p) { return p.pst.std_error <= target * p.pst.mean; });
 }
 
 PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirection> directions,

@@ -50,8 +50,8 @@ class ForwardBlocks {
   std::vector<CollimatedSource> sources_;
 };
 
-// The trigger of PstOptions::target_rel_err: every point has a positive PST whose 1σ is at most
-// `target` of it.
+// The trigger of PstOptions::target_rel_err: every point's 1σ is at most `target` of its PST (a
+// point that no path has reached yet, PST = σ = 0, counts as met: at θ = 90° none ever will).
 bool relative_error_reached(std::span<const PstPoint> points, double target);
 
 // A mixture of collimated sources (an extended source such as the Earth, seen as many small

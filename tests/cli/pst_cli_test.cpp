@@ -242,3 +242,33 @@ TEST(PstCli, ScenarioBadInputExitsTwo) {
 }
 
 }  // namespace
+
+namespace {
+
+// --target-rel-err (issue 16): the run stops at a whole chunk of 262144 paths per angle where every
+// angle's 1σ is within the target, says so in the JSON, and gives the numbers of a plain run of
+// that many paths; the scenario key does the same; a target out of range exits 2.
+TEST(PstCli, TargetRelativeErrorStopsEarlyAndEqualsARunOfThatLength) {
+  const fs::path dir = scratch();
+  const fs::path mesh = write_tube_obj(dir);
+  const std::string base = "pst --baffle " + mesh.string() + " --material '*=lambertian:0.3' --angles 0:30:30 --method adjoint";
+  const CliRun r = run(base + " --rays 20000000 --target-rel-err 0.01 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["target_reached"].get<bool>());
+  EXPECT_EQ(j["target_rel_err"].get<double>(), 0.01);
+  const auto paths = j["rays"].get<std::uint64_t>();
+  EXPECT_EQ(paths % 262144, 0u);
+  EXPECT_LT(paths, 20000000u);
+  for (const auto& p : j["points"]) EXPECT_LE(p["pst_err"].get<double>(), 0.01 * p["pst"].get<double>());
+  const CliRun plain = run(base + " --rays " + std::to_string(paths) + " --json");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_EQ(nlohmann::json::parse(plain.out)["points"].dump(), j["points"].dump());
+  EXPECT_NE(r.err.find("target relative error 0.01 reached after"), std::string::npos) << r.err;
+  const CliRun bad = run(base + " --rays 1000 --target-rel-err 0 --json");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--target-rel-err"), std::string::npos) << bad.err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
