@@ -61,17 +61,6 @@ std::pair<std::string, std::string> rule_model(const std::string& rule) {
   return {model.substr(0, colon), model.substr(colon + 1)};
 }
 
-std::string toml_table(const std::map<std::string, std::string>& t) {
-  std::vector<std::string> items;
-  for (const auto& [k, v] : t) {
-    char* end = nullptr;
-    std::strtod(v.c_str(), &end);
-    const bool number = !v.empty() && end == v.c_str() + v.size();
-    items.push_back(number ? fmt::format("{} = {}", k, v) : fmt::format("{} = {}", k, nlohmann::json(v).dump()));
-  }
-  return fmt::format("{{{}}}", fmt::join(items, ", "));
-}
-
 }  // namespace
 
 std::string with_term_parameter(const std::string& model, const std::string& term, double value) {
@@ -170,7 +159,7 @@ Scenario apply_design(const Scenario& base, const std::vector<DesignVariable>& v
       case DesignVariable::Kind::optics: lens_scatter = with_term_parameter(lens_scatter, optics_term(v.key), x); break;
     }
   }
-  if (baffle_changed) s.set("baffle.set", toml_table(table));
+  if (baffle_changed) s.set("baffle.set", toml_inline_table(table));
   if (rules != s.strings("materials.assign")) {
     nlohmann::json list = rules;
     s.set("materials.assign", list.dump());

@@ -270,6 +270,17 @@ std::string toml_number(double v) { return fmt::format("{}", v); }
 
 }  // namespace
 
+std::string toml_inline_table(const std::map<std::string, std::string>& table) {
+  std::vector<std::string> items;
+  for (const auto& [k, x] : table) {
+    char* end = nullptr;
+    std::strtod(x.c_str(), &end);
+    const bool number = !x.empty() && end == x.c_str() + x.size();
+    items.push_back(fmt::format("{} = {}", k, number ? x : nlohmann::json(x).dump()));
+  }
+  return fmt::format("{{{}}}", fmt::join(items, ", "));
+}
+
 std::string Scenario::to_toml() const {
   std::ostringstream out;
   std::string section;
@@ -303,14 +314,7 @@ std::string Scenario::to_toml() const {
     } else if (const auto* strings = std::get_if<std::vector<std::string>>(&v)) {
       text = nlohmann::json(*strings).dump();
     } else {
-      std::vector<std::string> items;
-      for (const auto& [k, x] : std::get<std::map<std::string, std::string>>(v)) {
-        char* end = nullptr;
-        std::strtod(x.c_str(), &end);
-        const bool number = !x.empty() && end == x.c_str() + x.size();
-        items.push_back(fmt::format("{} = {}", k, number ? x : nlohmann::json(x).dump()));
-      }
-      text = fmt::format("{{{}}}", fmt::join(items, ", "));
+      text = toml_inline_table(std::get<std::map<std::string, std::string>>(v));
     }
     out << name << " = " << text << "\n";
   }

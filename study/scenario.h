@@ -79,6 +79,10 @@ class Scenario {
   const ScenarioValue& value(const std::string& key) const;
 };
 
+// A free table (baffle.set, detector.pmt) as a TOML inline table: numbers bare, other values
+// quoted: {length_mm = 262.5, vanes = "auto"}.
+std::string toml_inline_table(const std::map<std::string, std::string>& table);
+
 // The schema as a commented TOML document: every key with its unit, default and meaning.
 std::string scenario_reference();
 

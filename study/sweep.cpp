@@ -31,17 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string toml_table(const std::map<std::string, std::string>& t) {
-  std::vector<std::string> items;
-  for (const auto& [k, v] : t) {
-    char* end = nullptr;
-    std::strtod(v.c_str(), &end);
-    const bool number = !v.empty() && end == v.c_str() + v.size();
-    items.push_back(number ? fmt::format("{} = {}", k, v) : fmt::format("{} = \"{}\"", k, v));
-  }
-  return fmt::format("{{{}}}", fmt::join(items, ", "));
-}
-
 // A CSV cell: quoted (quotes doubled) when it holds a comma or a quote.
 std::string csv_cell(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
@@ -162,7 +151,7 @@ SweepResult run_sweep(const SweepRequest& q) {
         if (const OpticsAxis* o = optics_axis(it->key)) lens_scatter = with_term_parameter(lens_scatter, o->term, x);
         else table[it->key] = fmt::format("{}", x);
       }
-      s.set("baffle.set", toml_table(table));
+      s.set("baffle.set", toml_inline_table(table));
       if (lens_scatter != s.string("optics.lens_scatter")) s.set("optics.lens_scatter", json(lens_scatter).dump());
       std::vector<std::string> label;
       for (std::size_t k = 0; k < axes.size(); ++k) label.push_back(fmt::format("{}={}", axes[k].key, v.values[k]));
