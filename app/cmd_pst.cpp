@@ -333,8 +333,12 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
   log_info("pst: {:.3g} s ({:.3g} paths/s)", seconds, static_cast<double>(curve.paths_per_angle * directions.size()) / seconds);
   if (job.target_rel_err > 0) {
     double worst = 0;
+    int unlit = 0;
     for (const auto& p : curve.points)
       if (p.pst.mean > 0) worst = std::max(worst, p.pst.std_error / p.pst.mean);
+      else ++unlit;
+    if (unlit)
+      log_info("pst: {} angle(s) received no light at all (PST = 0 ± 0) and count as meeting the target", unlit);
     if (curve.target_reached)
       log_info("pst: target relative error {:g} reached after {} of at most {} paths per angle (worst point {:.3g})",
                job.target_rel_err, curve.paths_per_angle, job.rays, worst);
@@ -402,7 +406,8 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--target-rel-err", o->target_rel_err,
                   fmt::format("Stop once every angle's PST has a 1 sigma of at most this fraction of itself (checked after "
-                              "each chunk of {} paths per angle; --rays is then the most traced; --scenario: default "
+                              "each chunk of {} paths per angle (adjoint: per receiver); an angle no light reaches counts as met; --rays is "
+                              "then the most traced; --scenario: default "
                               "pst.target_rel_err)", raytrace::kBlocksPerChunk * raytrace::kPathsPerBlock))
       ->check(CLI::Range(1e-6, 1.0));
   cmd->add_option("--rays", o->rays, "Paths per angle (--scenario: default pst.rays)")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000'000}))

@@ -86,7 +86,8 @@ class Evaluator {
   const DesignEvaluation& at(const std::vector<double>& values, const std::string& phase, std::uint64_t seed,
                              const Scenario* scenario = nullptr, DesignFigures* keep = nullptr) {
     const std::string key = fmt::format("{}:{}", seed, fmt::join(values, ","));
-    if (auto it = memo_.find(key); it != memo_.end() && !keep) return r_.evaluations[it->second];
+    // A given scenario (the start as the file gives it) is not the design of `values`: never memoised.
+    if (auto it = memo_.find(key); it != memo_.end() && !keep && !scenario) return r_.evaluations[it->second];
     throw_if_stopped();  // Ctrl-C between evaluations (core/interrupt.h)
     DesignEvaluation e;
     e.index = static_cast<int>(r_.evaluations.size());
@@ -113,7 +114,7 @@ class Evaluator {
       log_info("design:   refused: {}", e.reason);
     }
     r_.evaluations.push_back(e);
-    memo_[key] = r_.evaluations.size() - 1;
+    if (!scenario) memo_[key] = r_.evaluations.size() - 1;
     if (phase == "search" && (!best_ || better(r_, e, r_.evaluations[*best_]))) {
       best_ = r_.evaluations.size() - 1;
       best_figures_ = f;
@@ -145,6 +146,7 @@ class Evaluator {
   void remember(const std::vector<double>& values, std::uint64_t seed, std::size_t index) {
     memo_[fmt::format("{}:{}", seed, fmt::join(values, ","))] = index;
   }
+  bool has_best() const { return best_.has_value(); }
   std::size_t best() const { return *best_; }
   const DesignFigures& best_figures() const { return best_figures_; }
 
@@ -246,6 +248,9 @@ DesignResult run_design(const DesignRequest& q) {
     throw_input_error("--evaluations {}: fewer than the {} combinations of the whole-number variables", q.evaluations,
                       combos.size());
 
+  if (base.has("pst.target_rel_err"))
+    throw_input_error("design: pst.target_rel_err ({}) would stop every design at its own path count and break the "
+                      "common random numbers; set pst.rays instead", base.origin("pst.target_rel_err"));
   // The base set-up: the start design must stand, and it fixes the angle, altitude and cases.
   const RunSetup base_setup = setup_run(base, q.quick, q.seed);
   r.at_deg = q.at_deg.value_or(base_setup.exclusion_angle_deg);
@@ -267,18 +272,23 @@ DesignResult run_design(const DesignRequest& q) {
       throw_input_error("--altitude-km {}: not one of the scenario's albedo altitudes", r.altitude_km);
     if (base_setup.elevations_deg.size() < 2)
       throw_input_error("--objective elevation: albedo.elevations_deg needs at least two elevations to interpolate");
+    if (!(base_setup.requirement_w_m2 > 0))
+      throw_input_error("--objective elevation: albedo.requirement_w_m2 must be positive (every elevation meets 0 W/m² "
+                        "only without light)");
   }
   const bool optics_var = std::any_of(r.variables.begin(), r.variables.end(),
                                       [](const auto& v) { return v.kind == DesignVariable::Kind::optics; });
   if (optics_var && !needs.focal)
     throw_input_error("--vary cl_level/roughness_nm: an optics key changes only the focal figures (objective or "
                       "constraint pst-focal or focal)");
-  if (q.objective.rfind("pst-", 0) == 0) {
-    const auto& angles = base_setup.angles_deg;
-    if (r.at_deg < angles.front() || r.at_deg > angles.back())
-      throw_input_error("--at-deg {}: outside the scenario's PST angles ({} to {} deg)", r.at_deg, angles.front(),
-                        angles.back());
-  }
+  const auto& angles = base_setup.angles_deg;
+  if (q.objective.rfind("pst-", 0) == 0 && (r.at_deg < angles.front() || r.at_deg > angles.back()))
+    throw_input_error("--at-deg {}: outside the scenario's PST angles ({} to {} deg)", r.at_deg, angles.front(),
+                      angles.back());
+  for (const auto& c : r.constraints)
+    if (c.at_deg && (*c.at_deg < angles.front() || *c.at_deg > angles.back()))
+      throw_input_error("--constraint {}@{}: outside the scenario's PST angles ({} to {} deg)", c.name, *c.at_deg,
+                        angles.front(), angles.back());
   std::vector<AlbedoCase> spectra;
   if (needs.albedo) {
     log_info("design: albedo spectra of {} case(s)", base_setup.altitudes_km.size() * base_setup.elevations_deg.size());
@@ -288,13 +298,14 @@ DesignResult run_design(const DesignRequest& q) {
 
   // The start: the scenario as given (an `auto` key left auto). When every variable has its
   // value inside the bounds, the same design is the optimiser's first point.
-  r.start_values = design_start(base, r.variables);
+  const std::vector<DesignStart> starts = design_start(base, r.variables);
   std::vector<double> x0, start_values;
   bool start_inside = true;
   for (std::size_t i = 0; i < r.variables.size(); ++i) {
     const DesignVariable& v = r.variables[i];
-    const std::optional<double>& s = r.start_values[i];
-    start_inside = start_inside && s && *s >= v.min && *s <= v.max;
+    const std::optional<double>& s = starts[i].value;
+    r.start_values.push_back(s);
+    start_inside = start_inside && starts[i].exact && *s >= v.min && *s <= v.max;
     double x = std::clamp(s.value_or(0.5 * (v.min + v.max)), v.min, v.max);
     if (v.integer) x = std::round(x);
     x0.push_back(x);
@@ -302,7 +313,9 @@ DesignResult run_design(const DesignRequest& q) {
   }
   eval.at(start_values, "start", q.seed, &base, &r.start_figures);
   if (!r.start().valid) throw_input_error("design: the start design is refused: {}", r.start().reason);
-  if (start_inside) {
+  eval.objective(r.start());  // the reference of the refused designs' penalty
+  r.start_in_space = start_inside;
+  if (start_inside) {  // the same design as the search's x0: traced once, and a candidate
     eval.remember(start_values, q.seed, 0);
     eval.consider(0, r.start_figures);
   }
@@ -371,25 +384,36 @@ DesignResult run_design(const DesignRequest& q) {
     terminations.push_back(label);
   }
   r.termination = terminations.empty() ? "every combination evaluated" : fmt::format("{}", fmt::join(terminations, "; "));
-  r.best_index = eval.best();
-  r.best_figures = eval.best_figures();
-  r.any_feasible = r.best().feasible;
+  // No valid design searched (every one refused): the start stands.
+  if (eval.has_best() && r.evaluations[eval.best()].valid) {
+    r.best_index = eval.best();
+    r.best_figures = eval.best_figures();
+  } else {
+    r.best_index = 0;
+    r.best_figures = r.start_figures;
+  }
+  r.any_feasible = std::any_of(r.evaluations.begin(), r.evaluations.end(),
+                               [](const DesignEvaluation& e) { return e.feasible && e.phase != "confirm"; });
   r.best_scenario = apply_design(base, r.variables, r.best().values);
   if (r.best_index == 0) r.best_scenario = base;
 
   // The confirmation: the start and the best traced again with an independent seed.
   r.confirm_seed = q.seed + 1000003;
-  const DesignEvaluation& sc = eval.at(r.start().values, "confirm", r.confirm_seed, &base);
-  r.start_confirm = sc.objective;
+  const std::vector<double> start_at = r.start().values;
+  r.start_confirm = eval.at(start_at, "confirm", r.confirm_seed, &base).objective;
+  bool best_confirmed = true;
   if (r.best_index == 0) {
     r.best_confirm = r.start_confirm;
   } else {
     const std::vector<double> best_values = r.best().values;
-    r.best_confirm = eval.at(best_values, "confirm", r.confirm_seed).objective;
+    const DesignEvaluation& bc = eval.at(best_values, "confirm", r.confirm_seed);
+    r.best_confirm = bc.objective;
+    best_confirmed = bc.valid && bc.feasible;  // the constraints hold on the independent seed too
   }
   r.improvement = r.start_confirm.value - r.best_confirm.value;
   r.improvement_sigma = std::hypot(r.start_confirm.err, r.best_confirm.err);
-  r.improved_beyond_3sigma = r.best_index != 0 && r.improvement > 3 * r.improvement_sigma;
+  r.improved_beyond_3sigma =
+      r.best_index != 0 && r.best().feasible && best_confirmed && r.improvement > 3 * r.improvement_sigma;
   return r;
 }
 

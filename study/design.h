@@ -67,6 +67,7 @@ struct DesignResult {
   std::vector<DesignVariable> variables;
   std::vector<DesignConstraint> constraints;
   std::vector<std::optional<double>> start_values;  // the scenario's own (none: left auto)
+  bool start_in_space = false;  // the start is a point of the search (exact values inside the bounds)
   std::vector<DesignEvaluation> evaluations;        // start, search (in order), confirmations
   std::size_t best_index = 0;                       // into evaluations
   bool any_feasible = false;

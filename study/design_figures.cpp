@@ -59,12 +59,16 @@ std::optional<Figure1s> continuous_required_elevation(const std::vector<AlbedoCa
     f.value = k == 0 ? row.front()->elevation_deg : k == n ? hi : cb.elevation_deg;
     return f;
   }
-  f.value = std::clamp(ca.elevation_deg + (la - lr) / (la - lb) * span, lo, hi);
-  // ∂φ/∂ln E_a = Δ(lr − lb)/(la − lb)², ∂φ/∂ln E_b = Δ(la − lr)/(la − lb)²; σ(ln E) = σ_E / E.
+  const double phi = ca.elevation_deg + (la - lr) / (la - lb) * span;
+  f.value = std::clamp(phi, lo, hi);
+  if (f.value != phi) return f;  // at the bound itself: no error to give
+  // ∂φ/∂ln E_a = Δ(lr − lb)/(la − lb)², ∂φ/∂ln E_b = Δ(la − lr)/(la − lb)²; σ(ln E) = σ_E / E. The two
+  // irradiances come through one PST curve and are positively correlated: the terms are added in
+  // absolute value (full correlation, the larger bound), not in quadrature.
   const double d2 = (la - lb) * (la - lb);
   const double sa = ca.exit.irradiance_w_m2 > 0 ? ca.exit.error_w_m2 / ca.exit.irradiance_w_m2 : 0.0;
   const double sb = cb.exit.irradiance_w_m2 > 0 ? cb.exit.error_w_m2 / cb.exit.irradiance_w_m2 : 0.0;
-  f.err = std::hypot(span * (lr - lb) / d2 * sa, span * (la - lr) / d2 * sb);
+  f.err = std::abs(span * (lr - lb) / d2 * sa) + std::abs(span * (la - lr) / d2 * sb);
   return f;
 }
 

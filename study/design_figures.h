@@ -11,7 +11,8 @@
 //                             requirement; below the grid's lowest elevation when all meet it
 //                             (extrapolated from the two lowest), above its highest when none
 //                             does (extrapolated from the two highest), within ±90°. Its 1σ
-//                             propagates the 1σ of the two E_exit values used.
+//                             propagates the 1σ of the two E_exit values used, taken as fully
+//                             correlated (they come through one PST curve): |∂φ/∂a|σa + |∂φ/∂b|σb.
 //   length_mm, outer_radius_mm, wall_area_cm2   the mesh's extent along z, its largest distance
 //                             from the axis, half its surface area (mass proxy)
 // The same seed gives the same paths to every design (common random numbers), so two designs

@@ -90,6 +90,7 @@ json design_json(const DesignResult& r) {
           {"constraints", cons},
           {"termination", r.termination},
           {"any_feasible", r.any_feasible},
+          {"start_in_space", r.start_in_space},
           {"evaluations", evals},
           {"start", start},
           {"best", best},

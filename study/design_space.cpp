@@ -168,8 +168,8 @@ Scenario apply_design(const Scenario& base, const std::vector<DesignVariable>& v
   return s;
 }
 
-std::vector<std::optional<double>> design_start(const Scenario& base, const std::vector<DesignVariable>& vars) {
-  std::vector<std::optional<double>> out;
+std::vector<DesignStart> design_start(const Scenario& base, const std::vector<DesignVariable>& vars) {
+  std::vector<DesignStart> out;
   std::optional<geometry::BaffleDesign> built;  // the scenario's baffle (for vanes = auto)
   for (const DesignVariable& v : vars) {
     switch (v.kind) {
@@ -178,19 +178,20 @@ std::vector<std::optional<double>> design_start(const Scenario& base, const std:
         std::vector<std::pair<std::string, std::string>> settings(table.begin(), table.end());
         const auto spec = geometry::baffle_spec(geometry::parse_baffle_preset(base.string("baffle.preset")), settings);
         std::optional<double> x = geometry::baffle_key_value(spec, v.key);
-        if (!x && v.key == "vanes") {
+        const bool exact = x.has_value();
+        if (!x && v.key == "vanes") {  // the construction's count: an even spacing of it is another design
           if (!built) built = geometry::build_baffle(spec);
           int count = 0;
           for (const auto& stop : built->stops)
             if (stop.name.find("vane_") != std::string::npos) ++count;
           x = count;
         }
-        out.push_back(x);
+        out.push_back({x, exact});
         break;
       }
       case DesignVariable::Kind::reflectance: {
         const auto& rules = base.strings("materials.assign");
-        out.push_back(std::strtod(rule_model(rules[rule_index(rules, v.pattern)]).second.c_str(), nullptr));
+        out.push_back({std::strtod(rule_model(rules[rule_index(rules, v.pattern)]).second.c_str(), nullptr), true});
         break;
       }
       case DesignVariable::Kind::optics: {
@@ -198,7 +199,7 @@ std::vector<std::optional<double>> design_start(const Scenario& base, const std:
         const std::string term = optics_term(v.key);
         for (const auto& piece : split_plus(base.string("optics.lens_scatter")))
           if (piece.rfind(term + ":", 0) == 0 && !x) x = std::strtod(piece.c_str() + term.size() + 1, nullptr);
-        out.push_back(x.value_or(0.0));  // no such term: none of it
+        out.push_back({x.value_or(0.0), x.has_value()});  // no such term: none of it (adding one changes the model)
         break;
       }
     }

@@ -42,7 +42,11 @@ Scenario apply_design(const Scenario& base, const std::vector<DesignVariable>& v
 // parameter, the optics term's parameter. A generator key the scenario leaves `auto` has no value
 // (the start design is then evaluated as the scenario gives it, and the optimiser starts at the
 // middle of the bounds; `vanes = auto` starts at the classic construction's vane count).
-std::vector<std::optional<double>> design_start(const Scenario& base, const std::vector<DesignVariable>& vars);
+struct DesignStart {
+  std::optional<double> value;
+  bool exact = false;  // writing `value` into the scenario gives the scenario's own design
+};
+std::vector<DesignStart> design_start(const Scenario& base, const std::vector<DesignVariable>& vars);
 
 // `model` with the first parameter of each `term` set to `value` (the term appended when the
 // model has none): "roughness:1,6+cl:300" with (cl, 500) gives "roughness:1,6+cl:500".

@@ -103,6 +103,20 @@ TEST(DesignCli, ALengthConstraintHoldsAndIsReached) {
   fs::remove_all(dir);
 }
 
+// A start outside the bounds is evaluated (the baseline of the verdict) but is no candidate: the
+// search starts at the nearest bound and the best is one of the searched designs.
+TEST(DesignCli, AStartOutsideTheBoundsIsNotACandidate) {
+  const fs::path dir = stray::test::scratch_dir("stray_design_cli");
+  const json d = run_design(" --vary length_mm=150:300 --evaluations 4" + kBlack, dir / "design");
+  ASSERT_TRUE(d.contains("evaluations"));
+  EXPECT_FALSE(d["start_in_space"].get<bool>());
+  EXPECT_NEAR(d["evaluations"][0]["values"]["length_mm"].get<double>(), 100.0, 1e-12);  // the scenario's own
+  EXPECT_NEAR(d["evaluations"][1]["values"]["length_mm"].get<double>(), 150.0, 1e-12);  // x0: the nearest bound
+  EXPECT_NE(d["best"]["index"].get<int>(), 0);
+  EXPECT_GE(d["best"]["values"]["length_mm"].get<double>(), 150.0);
+  fs::remove_all(dir);
+}
+
 TEST(DesignCli, WholeNumberVariablesAreEnumerated) {
   const fs::path dir = stray::test::scratch_dir("stray_design_cli");
   const json d = run_design(" --vary segments=8:10 --evaluations 3" + kBlack, dir / "design");
@@ -131,6 +145,8 @@ TEST(DesignCli, BadInputExitsTwoWithNoOutput) {
   refused(" --vary length_mm=100:300 --constraint \"mass<=1\"", "--constraint mass");
   refused(" --vary length_mm=100:300 --objective elevation --altitude-km 650", "--altitude-km 650");
   refused(" --vary segments=8:20 --evaluations 3", "fewer than the 13 combinations");
+  refused(" --vary length_mm=100:300 --set pst.target_rel_err=0.05", "pst.target_rel_err");
+  refused(" --vary length_mm=100:300 --constraint \"pst-exit@95<=1e-3\"", "outside the scenario's PST angles");
   refused(" --vary length_mm=100:300 --at-deg 120", "--at-deg 120: outside the scenario's PST angles");
   const fs::path file = dir / "a_file";
   std::ofstream(file) << "x";

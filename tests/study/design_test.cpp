@@ -3,8 +3,9 @@
 // - The continuous required elevation: for an exit irradiance falling exponentially with the
 //   elevation, E(φ) = E0 exp(−k φ), log E is linear in φ, so the interpolation (and the
 //   extrapolation beyond the grid) must give the exact crossing φ* = ln(E0/E_req)/k; its 1σ must
-//   equal the derivative of φ* with respect to the two bracketing values times their 1σ
-//   (checked against a finite difference).
+//   equal the derivatives of φ* with respect to the two bracketing values times their 1σ, added
+//   in absolute value (the two are correlated through one PST curve; checked against a finite
+//   difference).
 // - The design space: each kind of variable is written where it belongs (baffle.set, the
 //   materials.assign rule, the lens_scatter term), starts at the scenario's own value, and bad
 //   variables and constraints are refused naming the flag and the key.
@@ -78,7 +79,7 @@ TEST(DesignFigures, RequiredElevationErrorIsTheDerivativeTimesTheBracketErrors) 
   const double h = 1e-6;
   const double d25 = (moved(25, std::exp(h)) - moved(25, std::exp(-h))) / (2 * h) * rel;
   const double d30 = (moved(30, std::exp(h)) - moved(30, std::exp(-h))) / (2 * h) * rel;
-  EXPECT_NEAR(sigma, std::hypot(d25, d30), 1e-6 * sigma);
+  EXPECT_NEAR(sigma, std::abs(d25) + std::abs(d30), 1e-6 * sigma);  // fully correlated
 }
 
 TEST(DesignSpace, EachKindOfVariableLandsInItsKeyAndStartsAtTheScenarioValue) {
@@ -94,11 +95,13 @@ TEST(DesignSpace, EachKindOfVariableLandsInItsKeyAndStartsAtTheScenarioValue) {
   EXPECT_TRUE(vars[3].integer);
   const auto start = design_start(base, vars);
   ASSERT_EQ(start.size(), 4u);
-  EXPECT_DOUBLE_EQ(*start[0], 250.0);  // the vaned preset's default length
-  EXPECT_DOUBLE_EQ(*start[1], 0.04);   // *=lambertian:0.04
-  EXPECT_DOUBLE_EQ(*start[2], 300.0);  // roughness:1,6+cl:300
-  ASSERT_TRUE(start[3].has_value());   // vanes = auto: the classic construction's count
-  EXPECT_GE(*start[3], 1.0);
+  EXPECT_DOUBLE_EQ(*start[0].value, 250.0);  // the vaned preset's default length
+  EXPECT_DOUBLE_EQ(*start[1].value, 0.04);   // *=lambertian:0.04
+  EXPECT_DOUBLE_EQ(*start[2].value, 300.0);  // roughness:1,6+cl:300
+  for (int i : {0, 1, 2}) EXPECT_TRUE(start[i].exact) << i;
+  ASSERT_TRUE(start[3].value.has_value());   // vanes = auto: the classic construction's count,
+  EXPECT_GE(*start[3].value, 1.0);
+  EXPECT_FALSE(start[3].exact);              // which an even spacing of that count is not
   const Scenario s = apply_design(base, vars, {262.5, 0.015, 420, 4.4});
   EXPECT_EQ(s.table("baffle.set").at("length_mm"), "262.5");
   EXPECT_EQ(s.table("baffle.set").at("vanes"), "4");  // whole
