@@ -170,7 +170,7 @@ plot::Figure design_convergence_figure(const DesignResult& r) {
     x.push_back(e.index);
     y.push_back(e.objective.value);
     err.push_back(e.objective.err);
-    if (e.feasible) best = std::min(best, e.objective.value);
+    if (e.feasible && (e.phase == "search" || r.start_in_space)) best = std::min(best, e.objective.value);
     if (std::isfinite(best)) {
       bx.push_back(e.index);
       by.push_back(best);
