@@ -17,7 +17,12 @@
 //    lens scatter (roughness:1,6+cl:300); slowdown_percent over the three angles (issue 15: ≤ 30 %);
 //  - surface_scatter: the forward focal paths/s through the traced Double Gauss without and with
 //    scatter on each of its surfaces (roughness:1+cl:300: aimed next-event estimation at every
-//    crossing); slowdown_percent over the three angles.
+//    crossing); slowdown_percent over the three angles;
+//  - peak_rss_mb: the peak resident memory of the bench process (getrusage);
+//  - goals: issue 16's aims against the figures above (the adjoint's whole-curve FOM over forward
+//    NEE at 30°, 45° and 60°, ≥ 10; the full curve, ≤ 15 s; peak memory, ≤ 200 MB).
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -344,6 +349,20 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
   log_info("bench: forward focal paths/s, ideal lens without and with its lumped lens scatter");
   j["lens_scatter"] = lens_scatter_bench(scene, design.spec.exit_radius_m, count(400'000), global.seed);
   j["seconds"] = seconds_since(bench_start);
+  // Peak resident memory of this process (getrusage, kB on Linux), and issue 16's goals.
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  j["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  {
+    double worst_ratio = 1e300;
+    for (double a : {30.0, 45.0, 60.0})
+      worst_ratio = std::min(worst_ratio, j["fom_full_curve"]["adjoint_over_forward"][fmt::format("{:g}", a)].get<double>());
+    const double curve_s = j["full_curve_seconds"].get<double>(), rss = j["peak_rss_mb"].get<double>();
+    j["goals"] = {
+        {"fom_adjoint_over_forward_30_60", {{"measured", worst_ratio}, {"goal_at_least", 10.0}, {"met", worst_ratio >= 10.0}}},
+        {"full_curve_seconds", {{"measured", curve_s}, {"goal_at_most", 15.0}, {"met", curve_s <= 15.0}}},
+        {"peak_rss_mb", {{"measured", rss}, {"goal_at_most", 200.0}, {"met", rss <= 200.0}}}};
+  }
 
   if (o.json) {
     fmt::print("{}\n", j.dump(2));
@@ -389,6 +408,12 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
         "ideal_paths_per_s", "lens_scatter_paths_per_s");
   rates(j["surface_scatter"], "traced lens without vs with surface scatter " + j["surface_scatter"]["model"].get<std::string>(),
         "traced_paths_per_s", "surface_scatter_paths_per_s");
+  fmt::print("  goals (issue 16):\n");
+  for (const auto& [name, g] : j["goals"].items())
+    fmt::print("    {:<32} {:10.4g}  {} {:g}: {}\n", name, g["measured"].get<double>(),
+               g.contains("goal_at_least") ? ">=" : "<=",
+               g.contains("goal_at_least") ? g["goal_at_least"].get<double>() : g["goal_at_most"].get<double>(),
+               g["met"].get<bool>() ? "met" : "missed");
 }
 
 void add_bench_command(CLI::App& parent, const GlobalOptions& global) {
