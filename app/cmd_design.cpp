@@ -30,12 +30,7 @@ struct DesignOptions {
 
 void run_design(const DesignOptions& o, const GlobalOptions& global) {
   study::DesignRequest q;
-  q.base = o.scenario.empty() ? study::Scenario::defaults() : study::Scenario::load(o.scenario);
-  for (const auto& kv : o.sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw_input_error("--set '{}': expected KEY=VALUE", kv);
-    q.base.set(kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  q.base = study::Scenario::from_command_line(o.scenario, o.sets);
   q.scenario_label = o.scenario.empty() ? "built-in default" : o.scenario;
   q.vary = o.vary;
   q.constraints = o.constraints;

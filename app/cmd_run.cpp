@@ -80,12 +80,7 @@ void run_command(const RunOptions& o, const GlobalOptions& global) {
     return;
   }
   const auto t_setup = Clock::now();
-  study::Scenario scenario = o.scenario.empty() ? study::Scenario::defaults() : study::Scenario::load(o.scenario);
-  for (const auto& kv : o.sets) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw_input_error("--set '{}': expected KEY=VALUE", kv);
-    scenario.set(kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  const study::Scenario scenario = study::Scenario::from_command_line(o.scenario, o.sets);
   const fs::path dir = o.out;
   if (dir.empty()) throw_input_error("--out: empty folder name");
   if (fs::exists(dir) && !fs::is_directory(dir)) throw_input_error("--out {}: exists and is not a folder", o.out);

@@ -56,15 +56,19 @@ std::string values_text(const std::vector<DesignVariable>& vars, const std::vect
   return fmt::format("{}", fmt::join(items, " "));
 }
 
+// Constraint j of a valid evaluation as the optimiser sees it, c ≤ 0: log10(value/limit) for a
+// positive figure, value − limit for the elevation.
+double scaled_constraint(const DesignResult& r, const DesignEvaluation& e, std::size_t j) {
+  const DesignConstraint& c = r.constraints[j];
+  const double v = e.constraint_values[j].value;
+  return positive_figure(c.name) ? std::log10(std::max(v, 1e-300) / c.limit) : v - c.limit;
+}
+
 // The worst constraint violation of an evaluation (0 when feasible; +inf when refused).
 double violation(const DesignResult& r, const DesignEvaluation& e) {
   if (!e.valid) return std::numeric_limits<double>::infinity();
   double worst = 0;
-  for (std::size_t j = 0; j < r.constraints.size(); ++j) {
-    const DesignConstraint& c = r.constraints[j];
-    const double v = e.constraint_values[j].value;
-    worst = std::max(worst, positive_figure(c.name) ? std::log10(std::max(v, 1e-300) / c.limit) : v - c.limit);
-  }
+  for (std::size_t j = 0; j < r.constraints.size(); ++j) worst = std::max(worst, scaled_constraint(r, e, j));
   return worst;
 }
 
@@ -85,7 +89,7 @@ class Evaluator {
   // point; `scenario` (the start as given) instead of the variables written into the base.
   const DesignEvaluation& at(const std::vector<double>& values, const std::string& phase, std::uint64_t seed,
                              const Scenario* scenario = nullptr, DesignFigures* keep = nullptr) {
-    const std::string key = fmt::format("{}:{}", seed, fmt::join(values, ","));
+    const std::string key = memo_key(values, seed);
     // A given scenario (the start as the file gives it) is not the design of `values`: never memoised.
     if (auto it = memo_.find(key); it != memo_.end() && !keep && !scenario) return r_.evaluations[it->second];
     throw_if_stopped();  // Ctrl-C between evaluations (core/interrupt.h)
@@ -130,12 +134,7 @@ class Evaluator {
     worst_ = std::isfinite(worst_) ? std::max(worst_, g) : g;
     return g;
   }
-  double constraint(const DesignEvaluation& e, std::size_t j) const {
-    if (!e.valid) return 1.0;
-    const DesignConstraint& c = r_.constraints[j];
-    const double v = e.constraint_values[j].value;
-    return positive_figure(c.name) ? std::log10(std::max(v, 1e-300) / c.limit) : v - c.limit;
-  }
+  double constraint(const DesignEvaluation& e, std::size_t j) const { return e.valid ? scaled_constraint(r_, e, j) : 1.0; }
   // Let a given evaluation (the start) take part in the search's ranking.
   void consider(std::size_t index, const DesignFigures& f) {
     if (!best_ || better(r_, r_.evaluations[index], r_.evaluations[*best_])) {
@@ -144,13 +143,17 @@ class Evaluator {
     }
   }
   void remember(const std::vector<double>& values, std::uint64_t seed, std::size_t index) {
-    memo_[fmt::format("{}:{}", seed, fmt::join(values, ","))] = index;
+    memo_[memo_key(values, seed)] = index;
   }
   bool has_best() const { return best_.has_value(); }
   std::size_t best() const { return *best_; }
   const DesignFigures& best_figures() const { return best_figures_; }
 
  private:
+  static std::string memo_key(const std::vector<double>& values, std::uint64_t seed) {
+    return fmt::format("{}:{}", seed, fmt::join(values, ","));
+  }
+
   DesignResult& r_;
   FigureNeeds needs_;
   std::vector<AlbedoCase> spectra_;

@@ -11,6 +11,7 @@
 #include "plot/presets.h"
 #include "stray/version.h"
 #include "study/design.h"
+#include "study/pst_output.h"
 
 namespace stray::study {
 namespace {
@@ -190,21 +191,10 @@ plot::Figure design_overlay_figure(const DesignResult& r) {
   plot::PstPlot plot;
   plot.title = fmt::format("Baffle design: exit PST, start vs best ({})", objective_label(r));
   plot.exclusion_deg = r.exclusion_angle_deg;
-  auto curve = [&](const DesignFigures& f, const std::string& label, plot::LineStyle line) {
-    plot::PstPlotCurve c;
-    c.label = label;
-    for (const auto& p : f.exit_curve.points)
-      if (p.psi_deg == f.azimuth_deg) {
-        c.theta_deg.push_back(p.theta_deg);
-        c.pst.push_back(p.pst.mean);
-        c.pst_err.push_back(p.pst.std_error);
-      }
-    c.marker = plot::Marker::none;
-    c.line = line;
-    plot.curves.push_back(c);
-  };
-  curve(r.start_figures, "start", plot::LineStyle::dashed);
-  curve(r.best_figures, fmt::format("best (evaluation {})", r.best().index), plot::LineStyle::solid);
+  plot.curves.push_back(pst_plot_curve(r.start_figures.exit_curve, r.start_figures.azimuth_deg, "start", false,
+                                       plot::LineStyle::dashed));
+  plot.curves.push_back(pst_plot_curve(r.best_figures.exit_curve, r.best_figures.azimuth_deg,
+                                       fmt::format("best (evaluation {})", r.best().index)));
   return plot::pst_figure(plot);
 }
 

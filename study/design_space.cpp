@@ -31,19 +31,6 @@ const char* optics_term(const std::string& key) {
   return nullptr;
 }
 
-std::vector<std::string> split_plus(const std::string& model) {
-  std::vector<std::string> out;
-  if (model == "none") return out;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t plus = model.find('+', begin);
-    out.push_back(model.substr(begin, plus == std::string::npos ? std::string::npos : plus - begin));
-    if (plus == std::string::npos) break;
-    begin = plus + 1;
-  }
-  return out;
-}
-
 // materials.assign index of the rule whose pattern is `pattern`, or -1.
 int rule_index(const std::vector<std::string>& rules, const std::string& pattern) {
   for (std::size_t i = 0; i < rules.size(); ++i) {
@@ -64,7 +51,7 @@ std::pair<std::string, std::string> rule_model(const std::string& rule) {
 }  // namespace
 
 std::string with_term_parameter(const std::string& model, const std::string& term, double value) {
-  std::vector<std::string> pieces = split_plus(model);
+  std::vector<std::string> pieces = scatter_model_terms(model);
   bool found = false;
   for (auto& piece : pieces)
     if (piece.rfind(term + ":", 0) == 0) {
@@ -197,7 +184,7 @@ std::vector<DesignStart> design_start(const Scenario& base, const std::vector<De
       case DesignVariable::Kind::optics: {
         std::optional<double> x;
         const std::string term = optics_term(v.key);
-        for (const auto& piece : split_plus(base.string("optics.lens_scatter")))
+        for (const auto& piece : scatter_model_terms(base.string("optics.lens_scatter")))
           if (piece.rfind(term + ":", 0) == 0 && !x) x = std::strtod(piece.c_str() + term.size() + 1, nullptr);
         out.push_back({x.value_or(0.0), x.has_value()});  // no such term: none of it (adding one changes the model)
         break;

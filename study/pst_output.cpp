@@ -48,6 +48,21 @@ nlohmann::json pst_points_json(const raytrace::PstCurve& curve) {
   return points;
 }
 
+plot::PstPlotCurve pst_plot_curve(const raytrace::PstCurve& curve, double psi_deg, const std::string& label,
+                                  bool scattered, plot::LineStyle line, plot::Marker marker) {
+  plot::PstPlotCurve out;
+  out.label = label;
+  out.line = line;
+  out.marker = marker;
+  for (const auto& p : curve.points) {
+    if (p.psi_deg != psi_deg) continue;
+    out.theta_deg.push_back(p.theta_deg);
+    out.pst.push_back(scattered ? p.scattered.mean : p.pst.mean);
+    out.pst_err.push_back(scattered ? p.scattered.std_error : p.pst.std_error);
+  }
+  return out;
+}
+
 plot::PstPlot pst_breakdown_plot(const raytrace::PstCurve& curve, double psi_deg, std::string title) {
   plot::PstPlot plot;
   plot.title = std::move(title);

@@ -17,6 +17,10 @@ std::string pst_csv(const raytrace::PstCurve& curve);
 nlohmann::json pst_points_json(const raytrace::PstCurve& curve);
 // Sum of by_order[k] for from ≤ k < to (orders beyond the tally are zero).
 double order_sum(const raytrace::PstPoint& point, std::size_t from, std::size_t to);
+// One curve at azimuth psi_deg: the total PST (or its scattered part) with its 1σ bars.
+plot::PstPlotCurve pst_plot_curve(const raytrace::PstCurve& curve, double psi_deg, const std::string& label,
+                                  bool scattered = false, plot::LineStyle line = plot::LineStyle::solid,
+                                  plot::Marker marker = plot::Marker::none);
 // The curves at azimuth psi_deg; the caller adds the field edge / exclusion markers.
 plot::PstPlot pst_breakdown_plot(const raytrace::PstCurve& curve, double psi_deg, std::string title);
 

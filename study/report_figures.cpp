@@ -9,6 +9,7 @@
 #include "plot/figure.h"
 #include "plot/presets.h"
 #include "study/lens_summary.h"
+#include "study/pst_output.h"
 
 namespace stray::study {
 namespace {
@@ -16,30 +17,15 @@ namespace {
 using plot::AxisScale;
 using plot::Figure;
 
-plot::PstPlotCurve preset_curve(const raytrace::PstCurve& c, double psi_deg, const std::string& label, bool scattered,
-                              plot::LineStyle line, plot::Marker marker) {
-  plot::PstPlotCurve out;
-  out.label = label;
-  out.line = line;
-  out.marker = marker;
-  for (const auto& p : c.points) {
-    if (p.psi_deg != psi_deg) continue;
-    out.theta_deg.push_back(p.theta_deg);
-    out.pst.push_back(scattered ? p.scattered.mean : p.pst.mean);
-    out.pst_err.push_back(scattered ? p.scattered.std_error : p.pst.std_error);
-  }
-  return out;
-}
-
 RunFigure pst_plot(const RunSetup& s, const ChainResult& r) {
   plot::PstPlot plot;
   const double psi = s.azimuths_deg.front();
   plot.title = fmt::format("PST of the baffle (exit) and the system (focal) ({}, {} paths, psi = {} deg)", r.pst_exit.method, r.pst_exit.paths_per_angle, psi);
-  plot.curves.push_back(preset_curve(r.pst_exit, psi, "exit aperture (baffle PST)", false, plot::LineStyle::solid,
+  plot.curves.push_back(pst_plot_curve(r.pst_exit, psi, "exit aperture (baffle PST)", false, plot::LineStyle::solid,
                                      plot::Marker::circle));
-  plot.curves.push_back(preset_curve(r.pst_exit, psi, "exit, scattered only", true, plot::LineStyle::dashed,
+  plot.curves.push_back(pst_plot_curve(r.pst_exit, psi, "exit, scattered only", true, plot::LineStyle::dashed,
                                      plot::Marker::none));
-  plot.curves.push_back(preset_curve(r.pst_focal, psi, "focal plane (system PST)", false, plot::LineStyle::solid,
+  plot.curves.push_back(pst_plot_curve(r.pst_focal, psi, "focal plane (system PST)", false, plot::LineStyle::solid,
                                      plot::Marker::square));
   const bool lumped = !s.lens && s.lens_scatter && !s.lens_scatter->empty();
   if (s.lens || lumped) {

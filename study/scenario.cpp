@@ -196,6 +196,16 @@ Scenario Scenario::parse(const std::string& toml_text, const std::filesystem::pa
   return s;
 }
 
+Scenario Scenario::from_command_line(const std::string& file, const std::vector<std::string>& sets) {
+  Scenario s = file.empty() ? defaults() : load(file);
+  for (const auto& kv : sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw_input_error("--set '{}': expected KEY=VALUE", kv);
+    s.set(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  return s;
+}
+
 void Scenario::set(const std::string& key, const std::string& toml_value) {
   const KeySpec* spec = find_spec(key);
   if (!spec) throw_input_error("--set {}: unknown scenario key", key);
@@ -250,25 +260,32 @@ namespace {
 
 // A scatter model with its relative `table:FILE` terms made absolute against `folder`.
 std::string absolute_tables(const std::string& model, const std::filesystem::path& folder) {
-  std::string out;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t plus = model.find('+', begin);
-    std::string piece = model.substr(begin, plus == std::string::npos ? std::string::npos : plus - begin);
-    if (piece.rfind("table:", 0) == 0) {
-      std::filesystem::path file = piece.substr(6);
-      if (file.is_relative() && !folder.empty()) piece = "table:" + (folder / file).string();
+  std::vector<std::string> terms = scatter_model_terms(model);
+  if (terms.empty()) return model;
+  for (auto& term : terms)
+    if (term.rfind("table:", 0) == 0) {
+      const std::filesystem::path file = term.substr(6);
+      if (file.is_relative() && !folder.empty()) term = "table:" + (folder / file).string();
     }
-    out += (begin ? "+" : "") + piece;
-    if (plus == std::string::npos) break;
-    begin = plus + 1;
-  }
-  return out;
+  return fmt::format("{}", fmt::join(terms, "+"));
 }
 
 std::string toml_number(double v) { return fmt::format("{}", v); }
 
 }  // namespace
+
+std::vector<std::string> scatter_model_terms(const std::string& model) {
+  std::vector<std::string> out;
+  if (model == "none") return out;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t plus = model.find('+', begin);
+    out.push_back(model.substr(begin, plus == std::string::npos ? std::string::npos : plus - begin));
+    if (plus == std::string::npos) break;
+    begin = plus + 1;
+  }
+  return out;
+}
 
 std::string toml_inline_table(const std::map<std::string, std::string>& table) {
   std::vector<std::string> items;

@@ -46,6 +46,9 @@ class Scenario {
   static Scenario defaults();
   // Parse and check a file; throws InputError "FILE:LINE: key 'a.b': reason".
   static Scenario load(const std::filesystem::path& file);
+  // A command's scenario: `file` (empty: the built-in default) with each `--set KEY=VALUE` over
+  // it (InputError naming --set when a setting has no '=').
+  static Scenario from_command_line(const std::string& file, const std::vector<std::string>& sets);
   // Parse and check TOML text as if it were the content of `file` (paths resolve against its folder).
   static Scenario parse(const std::string& toml_text, const std::filesystem::path& file);
 
@@ -78,6 +81,10 @@ class Scenario {
   std::map<std::string, std::string> origins_;
   const ScenarioValue& value(const std::string& key) const;
 };
+
+// The terms of a scatter model string (optics.lens_scatter, optics.surface_scatter): "a+b" gives
+// {"a", "b"}, "none" none.
+std::vector<std::string> scatter_model_terms(const std::string& model);
 
 // A free table (baffle.set, detector.pmt) as a TOML inline table: numbers bare, other values
 // quoted: {length_mm = 262.5, vanes = "auto"}.

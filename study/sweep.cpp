@@ -23,6 +23,7 @@
 #include "study/chain.h"
 #include "study/design_space.h"
 #include "study/range_parse.h"
+#include "study/pst_output.h"
 #include "study/run_setup.h"
 
 namespace stray::study {
@@ -302,19 +303,10 @@ plot::Figure sweep_overlay_figure(const SweepResult& r) {
   for (std::size_t k = 0; k < std::min<std::size_t>(r.order.size(), 8); ++k) {
     const SweepVariant& v = r.variants[r.order[k]];
     if (!v.valid) break;
-    plot::PstPlotCurve c;
     std::vector<std::string> label;
     if (r.by_mesh()) label.push_back(fs::path(v.mesh_file).filename().string());
     for (std::size_t a = 0; a < r.axes.size(); ++a) label.push_back(fmt::format("{}={}", r.axes[a].key, v.values[a]));
-    c.label = fmt::format("#{} {}", k + 1, fmt::join(label, " "));
-    for (const auto& p : v.curve.points)
-      if (p.psi_deg == r.azimuth_deg) {
-        c.theta_deg.push_back(p.theta_deg);
-        c.pst.push_back(p.pst.mean);
-        c.pst_err.push_back(p.pst.std_error);
-      }
-    c.marker = plot::Marker::none;
-    plot.curves.push_back(c);
+    plot.curves.push_back(pst_plot_curve(v.curve, r.azimuth_deg, fmt::format("#{} {}", k + 1, fmt::join(label, " "))));
   }
   return plot::pst_figure(plot);
 }

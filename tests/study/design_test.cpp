@@ -109,15 +109,21 @@ TEST(DesignSpace, EachKindOfVariableLandsInItsKeyAndStartsAtTheScenarioValue) {
   EXPECT_EQ(s.string("optics.lens_scatter"), "roughness:1,6+cl:420");
 }
 
+// The InputError message of `parse(text)`, or "no error".
+template <class Parse>
+std::string error_of(Parse parse, const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(DesignSpace, BadVariablesAndConstraintsAreRefusedNamingTheKey) {
   const Scenario base = Scenario::defaults();
   auto error = [&](const std::string& text) {
-    try {
-      parse_design_variable(text, base);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return error_of([&](const std::string& t) { parse_design_variable(t, base); }, text);
   };
   EXPECT_THAT(error("no_such_key=1:2"), HasSubstr("--vary no_such_key: not a baffle generator key"));
   EXPECT_THAT(error("length_mm=300:200"), HasSubstr("MIN 300 must be below MAX 200"));
@@ -129,12 +135,7 @@ TEST(DesignSpace, BadVariablesAndConstraintsAreRefusedNamingTheKey) {
   EXPECT_THAT(error("reflectance:*=0.01:1.5"), HasSubstr("must lie in [0, 1]"));
   EXPECT_THAT(error("field_x_deg=2:4"), HasSubstr("a requirement of the sensor"));
   auto cerror = [&](const std::string& text) {
-    try {
-      parse_design_constraint(text);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return error_of([](const std::string& t) { parse_design_constraint(t); }, text);
   };
   EXPECT_THAT(cerror("mass<=3"), HasSubstr("--constraint mass: unknown"));
   EXPECT_THAT(cerror("pst-exit<=1e-6"), HasSubstr("give the angle"));
