@@ -51,6 +51,7 @@ struct PstOptionsCli {
   double slit_width_deg = 0.0;  // 0: from B = 0.54 deg²
   std::uint64_t rays = 100'000;
   double target_rel_err = 0.0;  // 0: none
+  double bin_deg = 0.0, bin_psi_deg = 0.0;  // adjoint-binned bin widths (0: the defaults)
   int max_order = 6;
   int max_ghost_order = 2;
   bool json = false;
@@ -71,6 +72,7 @@ struct PstJob {
   std::vector<double> angles_deg, azimuths_deg;
   std::uint64_t rays = 0;
   double target_rel_err = 0.0;
+  double bin_theta_rad = 0.0, bin_psi_rad = 0.0;  // adjoint-binned (0: the defaults)
   int max_order = 0;
   int max_ghost_order = 2;
   double aperture_radius_mm = 0.0, focal_length_mm = 0.0;
@@ -80,6 +82,7 @@ struct PstJob {
 raytrace::PstMethod parse_method(const std::string& name) {
   if (name == "forward-analog") return raytrace::PstMethod::forward_analog;
   if (name == "adjoint") return raytrace::PstMethod::adjoint;
+  if (name == "adjoint-binned") return raytrace::PstMethod::adjoint_binned;
   return raytrace::PstMethod::forward;
 }
 
@@ -116,6 +119,8 @@ PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const cha
   job.azimuths_deg = {o.azimuth_deg};
   job.rays = o.rays;
   job.target_rel_err = o.target_rel_err;
+  job.bin_theta_rad = deg_to_rad(o.bin_deg);
+  job.bin_psi_rad = deg_to_rad(o.bin_psi_deg);
   job.max_order = o.max_order;
   job.max_ghost_order = o.max_ghost_order;
   job.aperture_radius_mm = o.aperture_radius_mm;
@@ -175,6 +180,8 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   job.azimuths_deg = given("--azimuth-deg") ? std::vector<double>{o.azimuth_deg} : setup.azimuths_deg;
   job.rays = given("--rays") ? o.rays : setup.pst_options.paths_per_angle;
   job.target_rel_err = given("--target-rel-err") ? o.target_rel_err : setup.pst_options.target_rel_err;
+  job.bin_theta_rad = given("--bin-deg") ? deg_to_rad(o.bin_deg) : setup.pst_options.bin_theta_rad;
+  job.bin_psi_rad = given("--bin-psi-deg") ? deg_to_rad(o.bin_psi_deg) : setup.pst_options.bin_psi_rad;
   job.max_order = given("--max-order") ? o.max_order : setup.pst_options.max_order;
   job.max_ghost_order = given("--max-ghost-order") ? o.max_ghost_order : setup.pst_options.max_ghost_order;
   job.aperture_radius_mm = given("--aperture-radius-mm") ? o.aperture_radius_mm : scenario.number("optics.aperture_radius_mm");
@@ -236,6 +243,9 @@ nlohmann::json json_of(const raytrace::PstCurve& curve, const PstJob& job, const
                       {"rays", curve.paths_per_angle},
                       {"target_rel_err", curve.target_rel_err > 0 ? nlohmann::json(curve.target_rel_err) : nlohmann::json(nullptr)},
                       {"target_reached", curve.target_reached},
+                      {"bins", curve.bin_theta_rad > 0 ? nlohmann::json{{"theta_deg", rad_to_deg(curve.bin_theta_rad)},
+                                                                        {"psi_deg", rad_to_deg(curve.bin_psi_rad)}}
+                                                       : nlohmann::json(nullptr)},
                       {"seed", seed},
                       {"seconds", seconds},
                       {"max_order", job.max_order},
@@ -308,15 +318,21 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
     log_warn("{}: mesh spans z = {:.4g} … {:.4g} mm; the sensor frame expects the baffle over 0 ≤ z ≤ L",
              job.mesh_label, scene.lower_m().z() * kMToMm, scene.upper_m().z() * kMToMm);
 
-  if (job.method == raytrace::PstMethod::adjoint)
+  if ((job.bin_theta_rad > 0 || job.bin_psi_rad > 0) && job.method != raytrace::PstMethod::adjoint_binned)
+    throw_input_error("--bin-deg, --bin-psi-deg (pst.bin_deg, pst.bin_psi_deg): bins apply to --method adjoint-binned only "
+                      "(method is {})", raytrace::method_name(job.method));
+  if (job.method == raytrace::PstMethod::adjoint || job.method == raytrace::PstMethod::adjoint_binned)
     for (std::size_t i = 0; i < scene.part_count(); ++i)
       if (problem.materials[i].is_specular())
-        log_warn("--method adjoint: part '{}' is a mirror; light whose first interaction is a mirror is not "
-                 "sampled by the adjoint method (use --method forward)", scene.part_name(static_cast<int>(i)));
+        log_warn("--method {}: part '{}' is a mirror; light whose first interaction is a mirror is not "
+                 "sampled by the adjoint method (use --method forward)", raytrace::method_name(job.method),
+                 scene.part_name(static_cast<int>(i)));
   const std::vector<raytrace::SourceDirection> directions = study::source_directions(job.angles_deg, job.azimuths_deg);
   raytrace::PstOptions options;
   options.paths_per_angle = job.rays;
   options.target_rel_err = job.target_rel_err;
+  options.bin_theta_rad = job.bin_theta_rad;
+  options.bin_psi_rad = job.bin_psi_rad;
   options.max_order = job.max_order;
   options.max_ghost_order = job.max_ghost_order;
   options.seed = global.seed;
@@ -414,10 +430,21 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--method", o->method,
                   "forward (next-event estimation + MIS), forward-analog (scores only on crossing the receiver), "
-                  "adjoint (paths from the receiver, all angles at once; direct part from a forward order-0 pass); "
-                  "--scenario: default pst.method")
-      ->check(CLI::IsMember({"forward", "forward-analog", "adjoint"}))
+                  "adjoint (paths from the receiver, all angles at once; direct part from a forward order-0 pass), "
+                  "adjoint-binned (the adjoint with escape directions sampled through the entrance opening and scored "
+                  "into bins about each angle: the PST averaged over each bin, fastest for whole curves; exit: direct "
+                  "part from the exit side); --scenario: default pst.method")
+      ->check(CLI::IsMember({"forward", "forward-analog", "adjoint", "adjoint-binned"}))
       ->capture_default_str();
+  cmd->add_option("--bin-deg", o->bin_deg,
+                  "--method adjoint-binned: full width of the off-axis bin about each angle, deg (default: the smaller "
+                  "of 0.5 and the angle step; --scenario: pst.bin_deg)")
+      ->check(CLI::Range(1e-3, 10.0));
+  cmd->add_option("--bin-psi-deg", o->bin_psi_deg,
+                  "--method adjoint-binned: full width of the azimuth bin about --azimuth-deg, deg (default: 360, the "
+                  "whole ring, with an axially symmetric receiver (exit, or a round mask); required otherwise; exact "
+                  "only for an axially symmetric baffle; --scenario: pst.bin_psi_deg)")
+      ->check(CLI::Range(1e-3, 360.0));
   cmd->add_option("--max-ghost-order", o->max_ghost_order,
                   "Traced lens: direct light splits deterministically at Fresnel and detector reflections until it has "
                   "taken K of them (ghosts sampled in every path), a roulette beyond; 0: roulette only (--scenario: "

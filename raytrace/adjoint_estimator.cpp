@@ -1,6 +1,8 @@
 #include "raytrace/adjoint_estimator.h"
 
+#include <algorithm>
 #include <atomic>
+#include <optional>
 #include <cmath>
 #include <span>
 
@@ -12,6 +14,9 @@
 #include "raytrace/scatter_frame.h"
 #include "raytrace/simple_scatter.h"
 #include "raytrace/block_runner.h"
+#include "raytrace/direction_bins.h"
+#include "raytrace/escape_sampler.h"
+#include "raytrace/exit_direct.h"
 #include "raytrace/forward_estimator.h"
 
 namespace stray::raytrace {
@@ -19,6 +24,13 @@ namespace {
 
 constexpr std::uint64_t kAdjointStream = 0xad701a7ULL;  // stream id apart from the forward angle indices
 constexpr double kPupilScatterChance = 0.5;  // lumped lens scatter: probability of the scattered branch
+constexpr std::uint64_t kExitDirectStream = 0xd1ec7e1ULL;  // the binned method's exit-side direct part
+constexpr std::uint64_t kSideShadowStream = 0x51de5ULL;      // shadow rays that miss the entrance cap
+constexpr double kSideShadowChance = 1.0 / 16;  // the chance of tracing a shadow ray that misses the cap
+// Binned: escape directions sampled per vertex deeper than kNearTop cap radii below the cap (the
+// shallower vertices evaluate each direction: they see much of the sky, docs/model.md §1.11).
+constexpr int kEscapeSamples = 32;
+constexpr double kNearTop = 1.0;
 
 struct Start {
   Ray ray;
@@ -79,10 +91,32 @@ PstPoint combine_parts(PstPoint point, const PstPoint& d) {
 }
 
 
-}  // namespace
+// The binned method's bin widths (θ, ψ): the options', or their defaults (raytrace/pst_problem.h).
+std::pair<double, double> bin_widths(std::span<const SourceDirection> directions, const Receiver& receiver,
+                                     const PstOptions& options) {
+  double theta = options.bin_theta_rad;
+  if (theta <= 0) {
+    std::vector<double> t;
+    for (const SourceDirection& d : directions) t.push_back(d.theta_rad);
+    std::sort(t.begin(), t.end());
+    theta = deg_to_rad(0.5);
+    for (std::size_t i = 1; i < t.size(); ++i)
+      if (t[i] - t[i - 1] > 1e-12 && t[i] - t[i - 1] < theta * (1 - 1e-9)) theta = t[i] - t[i - 1];
+  }
+  double psi = options.bin_psi_rad;
+  if (psi <= 0) {
+    const bool round_mask = receiver.kind() == Receiver::Kind::exit ||
+                            receiver.mask().kind() == geometry::FocalMask::Kind::disk;
+    if (!round_mask)
+      throw_input_error("method adjoint-binned: the {} receiver's mask is not axially symmetric; give the azimuth bin "
+                        "width (--bin-psi-deg, pst.bin_psi_deg)", receiver.name());
+    psi = 2 * kPi;
+  }
+  return {theta, psi};
+}
 
-PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirection> directions,
-                          const PstOptions& options) {
+PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> directions, const PstOptions& options,
+                  bool binned) {
   STRAY_CHECK(problem.scene != nullptr);
   const Scene& scene = *problem.scene;
   const Receiver& receiver = problem.receiver;
@@ -95,6 +129,23 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
 
   std::vector<Eigen::Vector3d> towards(n_dirs);
   for (std::size_t j = 0; j < n_dirs; ++j) towards[j] = directions[j].towards_source();
+
+  // The binned method: escape directions through the entrance cap, scored into the directions'
+  // bins; at the exit receiver its direct part from the exit side.
+  std::optional<DirectionBins> bins;
+  std::optional<EscapeSampler> escape;
+  std::optional<ExitDirect> exit_direct;
+  const std::pair<double, double> widths = binned ? bin_widths(directions, receiver, options) : std::pair{0.0, 0.0};
+  const double bin_theta = widths.first, bin_psi = widths.second;
+  // Shadow rays towards fixed directions that miss the entrance cap are traced with probability
+  // kSideShadowChance (weight 1/chance): unbiased for any mesh, and in a baffle closed at the sides
+  // (where all of them are blocked) it saves most of the rays.
+  const EntranceCap cap = find_entrance_cap(scene);
+  if (binned) {
+    bins.emplace(directions, bin_theta, bin_psi);
+    escape.emplace(cap);
+    if (receiver.kind() == Receiver::Kind::exit) exit_direct.emplace(scene, receiver.aperture_radius_m(), cap, kSideShadowChance);
+  }
 
   // Direct light (order 0): forward paths cut at the first surface.
   // Through a traced lens the forward pass also takes every path whose first scatter is reached
@@ -111,7 +162,8 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   } else {
     direct_options.max_order = 0;
   }
-  const ForwardBlocks direct(problem, directions, direct_options, receiver.traced());
+  std::optional<ForwardBlocks> direct;
+  if (!exit_direct) direct.emplace(problem, directions, direct_options, receiver.traced());
 
   // Every block: the forward pass's paths of that block for every direction (slots [0, n_dirs)),
   // then the adjoint paths of that block (slots [n_dirs, 2 n_dirs)), scheduled by
@@ -125,13 +177,31 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   run.slots = 2 * n_dirs;
   run.progress = options.progress;
   run.trace = [&](std::uint64_t block, std::size_t, std::span<Tally> slot_tallies) {
-    for (std::size_t j = 0; j < n_dirs; ++j) direct.trace(j, block, slot_tallies[j]);
+    const std::uint64_t first = block * kPathsPerBlock, last = std::min(n_paths, first + kPathsPerBlock);
+    if (direct) {
+      for (std::size_t j = 0; j < n_dirs; ++j) direct->trace(j, block, slot_tallies[j]);
+    } else {
+      for (std::uint64_t path = first; path < last; ++path) {
+        Rng rng(options.seed, kExitDirectStream, path);
+        for (std::size_t j = 0; j < n_dirs; ++j) {
+          const double v = exit_direct->sample(towards[j], rng);
+          slot_tallies[j].by_order[0] += v;
+          slot_tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::direct)] += v;
+          slot_tallies[j].add_path(PathScore{v, 0.0});
+        }
+      }
+    }
     std::span<Tally> tallies = slot_tallies.subspan(n_dirs, n_dirs);
     {
       std::vector<double> scores(n_dirs);
-      const std::uint64_t first = block * kPathsPerBlock, last = std::min(n_paths, first + kPathsPerBlock);
       for (std::uint64_t path = first; path < last; ++path) {
         Rng rng(options.seed, kAdjointStream, path);
+        Rng side_rng(options.seed, kSideShadowStream, path);  // apart, so the paths are those of any cap
+        // The weight of the shadow ray from x towards s: 1 through the cap, else 1/chance or 0 (not traced).
+        auto shadow_weight = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& s) {
+          if (cap.crossed_by(x, s)) return 1.0;
+          return side_rng.uniform() < kSideShadowChance ? 1.0 / kSideShadowChance : 0.0;
+        };
         std::fill(scores.begin(), scores.end(), 0.0);
         Start start = start_on_receiver(problem, rng);
         Ray ray = start.ray;
@@ -144,13 +214,30 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
           // it unobstructed is scattered towards the start direction (order 1) ...
           const Eigen::Vector3d d_out = -ray.direction;  // the light's direction into the lens
           std::array<double, LensScatter::kMaxTerms> per_term{};
-          for (std::size_t j = 0; j < n_dirs && options.max_order >= 1; ++j) {
+          auto score_pupil = [&](std::size_t j, double v) {
+            scores[j] += v;
+            tallies[j].by_order[1] += v;
+            tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::optics_scatter)] += v;
+            for (std::size_t i = 0; i < lens->term_count(); ++i) tallies[j].by_part[problem.lens_scatter_part(i)] += v * per_term[i];
+          };
+          for (int m = 0; binned && m < kEscapeSamples && options.max_order >= 1; ++m) {
+            const EscapeSampler::Sample e = escape->sample(ray.origin_m, Eigen::Vector3d::UnitZ(), rng);
+            if (!e.valid || e.direction.z() <= 0) continue;
+            const double f = lens->eval(lens->incident(-e.direction), d_out, per_term.data());
+            if (!(f > 0)) continue;
+            if (scene.occluded(Ray{ray.origin_m, e.direction})) continue;
+            const double v = start.weight * f * e.direction.z() / (kEscapeSamples * e.pdf_sr);
+            for (std::size_t i = 0; i < lens->term_count(); ++i) per_term[i] /= f;
+            bins->for_each_bin(e.direction, [&](std::size_t j, double inv_omega) { score_pupil(j, v * inv_omega); });
+          }
+          for (std::size_t j = 0; !binned && j < n_dirs && options.max_order >= 1; ++j) {
             const double cos_in = towards[j].z();
             if (cos_in <= 0) continue;
             const double f = lens->eval(lens->incident(-towards[j]), d_out, per_term.data());
             if (!(f > 0)) continue;
-            if (scene.occluded(Ray{ray.origin_m, towards[j]})) continue;
-            const double v = start.weight * f * cos_in;
+            const double w = shadow_weight(ray.origin_m, towards[j]);
+            if (w == 0 || scene.occluded(Ray{ray.origin_m, towards[j]})) continue;
+            const double v = start.weight * f * cos_in * w;
             scores[j] += v;
             tallies[j].by_order[1] += v;
             tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::optics_scatter)] += v;
@@ -200,19 +287,38 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
           const Eigen::Vector3d n = hit.normal.dot(ray.direction) < 0 ? hit.normal : Eigen::Vector3d(-hit.normal);
           const Frame frame = Frame::from_normal(n);
           const Eigen::Vector3d wo = frame.to_local(-ray.direction);  // physical light leaves towards the previous vertex
-          if (!model.is_specular()) {
+          auto score = [&](std::size_t j, double v) {
+            scores[j] += v;
+            tallies[j].by_order[static_cast<std::size_t>(order)] += v;
+            tallies[j].by_part[static_cast<std::size_t>(first_part)] += v;
+            tallies[j].by_mechanism[mechanism] += v;
+          };
+          // The binned method samples escape directions only from vertices deep in the baffle (a
+          // small sky, reached by few fixed directions); near the top each direction's shadow ray
+          // (most of them see the sky there).
+          const bool sample_escape = binned && escape->cap().z_m - p.z() > kNearTop * escape->cap().radius_m;
+          for (int m = 0; sample_escape && !model.is_specular() && m < kEscapeSamples; ++m) {
+            const EscapeSampler::Sample e = escape->sample(p, n, rng);
+            if (!e.valid) continue;
+            const double cos_s = e.direction.dot(n);
+            if (cos_s <= 0) continue;
+            const double f = model.eval(frame.to_local(e.direction), wo);
+            if (f <= 0) continue;
+            if (scene.occluded(Ray{scene.leave_surface(p, n, e.direction), e.direction})) continue;
+            const double v = start.weight * throughput * f * cos_s / (kEscapeSamples * e.pdf_sr);
+            bins->for_each_bin(e.direction, [&](std::size_t j, double inv_omega) { score(j, v * inv_omega); });
+          }
+          if (!sample_escape && !model.is_specular()) {
             for (std::size_t j = 0; j < n_dirs; ++j) {
               const double cos_s = towards[j].dot(n);
               if (cos_s <= 0) continue;
               const double f = model.eval(frame.to_local(towards[j]), wo);
               if (f <= 0) continue;
+              const double w = shadow_weight(p, towards[j]);
+              if (w == 0) continue;
               Ray shadow{scene.leave_surface(p, n, towards[j]), towards[j]};
               if (scene.occluded(shadow)) continue;
-              const double v = start.weight * throughput * f * cos_s;
-              scores[j] += v;
-              tallies[j].by_order[static_cast<std::size_t>(order)] += v;
-              tallies[j].by_part[static_cast<std::size_t>(first_part)] += v;
-              tallies[j].by_mechanism[mechanism] += v;
+              score(j, start.weight * throughput * f * cos_s * w);
             }
           }
           const ScatterSample s = model.sample(wo, rng);
@@ -244,7 +350,9 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
 
   PstCurve curve;
   curve.receiver = receiver.name();
-  curve.method = "adjoint";
+  curve.method = binned ? "adjoint-binned" : "adjoint";
+  curve.bin_theta_rad = bin_theta;
+  curve.bin_psi_rad = bin_psi;
   curve.paths_per_angle = std::min(n_paths, blocks * kPathsPerBlock);
   curve.points = finish(totals);
   curve.target_rel_err = options.target_rel_err;
@@ -252,5 +360,16 @@ PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirec
   return curve;
 }
 
+}  // namespace
+
+PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirection> directions,
+                          const PstOptions& options) {
+  return estimate(problem, directions, options, false);
+}
+
+PstCurve estimate_adjoint_binned(const PstProblem& problem, std::span<const SourceDirection> directions,
+                                 const PstOptions& options) {
+  return estimate(problem, directions, options, true);
+}
 
 }  // namespace stray::raytrace

@@ -24,6 +24,17 @@
 // W0·f(−s_j → d)·cos θ_j (order 1), then the path goes on unscattered (weight T_s/(1 − q)) or,
 // with probability q = 1/2, from an incoming direction sampled from the scatter (its weight/q).
 // Each path uses Rng(seed, kAdjointStream, path index); blocks merge in a fixed order.
+//
+// estimate_adjoint_binned (issue 16, docs/model.md §1.11): the same paths, but at each vertex
+// (and at the lumped scatter's pupil) kEscapeSamples directions s are drawn from the escape
+// sampler (raytrace/escape_sampler.h: through the entrance opening, a cosine-weighted share for
+// the rest of the hemisphere) instead of one shadow ray per fixed direction; each unobstructed
+// one adds W0·β·f·cos θ_s/(M·p(s)·Ω_k) to every bin k about a requested direction that contains s
+// (raytrace/direction_bins.h, widths options.bin_theta_rad, options.bin_psi_rad). The scattered
+// part is then the PST averaged over each bin (a bin of 0.5° changes a PST falling a decade per
+// 5° by under 0.1 %, docs/model.md §1.11). At the exit receiver the direct part comes from the
+// exit side (raytrace/exit_direct.h, exact per direction); at the focal receiver from the
+// forward order-0 pass as above.
 #include <span>
 
 #include "raytrace/pst_problem.h"
@@ -32,5 +43,7 @@ namespace stray::raytrace {
 
 PstCurve estimate_adjoint(const PstProblem& problem, std::span<const SourceDirection> directions,
                           const PstOptions& options);
+PstCurve estimate_adjoint_binned(const PstProblem& problem, std::span<const SourceDirection> directions,
+                                 const PstOptions& options);
 
 }  // namespace stray::raytrace

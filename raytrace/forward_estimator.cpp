@@ -382,6 +382,7 @@ const char* method_name(PstMethod m) {
     case PstMethod::forward: return "forward";
     case PstMethod::forward_analog: return "forward-analog";
     case PstMethod::adjoint: return "adjoint";
+    case PstMethod::adjoint_binned: return "adjoint-binned";
   }
   return "?";
 }
@@ -392,6 +393,7 @@ PstCurve compute_pst(const PstProblem& problem, std::span<const SourceDirection>
     case PstMethod::forward: return estimate_forward(problem, directions, options, true);
     case PstMethod::forward_analog: return estimate_forward(problem, directions, options, false);
     case PstMethod::adjoint: return estimate_adjoint(problem, directions, options);
+    case PstMethod::adjoint_binned: return estimate_adjoint_binned(problem, directions, options);
   }
   STRAY_CHECK(false);
   return {};

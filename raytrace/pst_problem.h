@@ -68,6 +68,8 @@ enum class PstMethod {
   forward,         // path tracing from the source, next-event estimation at non-specular vertices
   forward_analog,  // path tracing from the source, scores only when a path crosses the receiver
   adjoint,         // from the receiver, all directions at once (raytrace/adjoint_estimator.h)
+  adjoint_binned,  // the adjoint with escape directions sampled through the entrance opening and
+                   // scored into solid-angle bins about the directions (raytrace/adjoint_estimator.h)
 };
 const char* method_name(PstMethod m);
 
@@ -94,6 +96,12 @@ struct PstOptions {
   // > 0: stop after the first chunk of blocks (raytrace/block_runner.h) at which every direction's
   // PST has a 1σ of at most this fraction of itself; paths_per_angle is then the most traced.
   double target_rel_err = 0.0;
+  // adjoint_binned: the full widths of the bins about each direction (raytrace/direction_bins.h),
+  // in θ and in ψ (2π or more: the whole ring of the θ bin). 0: the default, θ the smaller of 0.5°
+  // and the closest spacing of the directions' distinct θ, ψ the whole ring when the receiver is
+  // axially symmetric (an InputError otherwise: the width must then be given).
+  double bin_theta_rad = 0.0;
+  double bin_psi_rad = 0.0;
 };
 
 struct PstCurve {
@@ -103,6 +111,7 @@ struct PstCurve {
   std::vector<PstPoint> points;  // one per SourceDirection, in order
   double target_rel_err = 0.0;   // the trigger asked (0: none)
   bool target_reached = false;
+  double bin_theta_rad = 0.0, bin_psi_rad = 0.0;  // adjoint_binned: the bins used (0: point estimates)
 };
 
 // Paths per block: scores are summed per block and blocks merged in block order, so the result

@@ -151,7 +151,15 @@ void setup_pst(RunSetup& r, std::uint64_t seed) {
     if (a < 0 || a > 180) key_error(s, "pst.angles_deg", fmt::format("angle {} deg is outside 0..180", a));
   r.azimuths_deg = s.numbers("pst.azimuths_deg");
   if (r.azimuths_deg.empty()) key_error(s, "pst.azimuths_deg", "give at least one azimuth");
-  r.method = s.string("pst.method") == "adjoint" ? raytrace::PstMethod::adjoint : raytrace::PstMethod::forward;
+  const std::string method = s.string("pst.method");
+  r.method = method == "adjoint-binned" ? raytrace::PstMethod::adjoint_binned
+             : method == "adjoint"      ? raytrace::PstMethod::adjoint
+                                        : raytrace::PstMethod::forward;
+  for (const char* key : {"pst.bin_deg", "pst.bin_psi_deg"})
+    if (s.has(key) && r.method != raytrace::PstMethod::adjoint_binned)
+      key_error(s, key, fmt::format("bins apply to method = \"adjoint-binned\" only (method is \"{}\")", method));
+  if (s.has("pst.bin_deg")) r.pst_options.bin_theta_rad = deg_to_rad(s.number("pst.bin_deg"));
+  if (s.has("pst.bin_psi_deg")) r.pst_options.bin_psi_rad = deg_to_rad(s.number("pst.bin_psi_deg"));
   r.pst_options.paths_per_angle = static_cast<std::uint64_t>(s.integer("pst.rays"));
   if (s.has("pst.target_rel_err")) r.pst_options.target_rel_err = s.number("pst.target_rel_err");
   r.pst_options.max_order = static_cast<int>(s.integer("pst.max_order"));

@@ -49,7 +49,9 @@ const std::vector<KeySpec>& scenario_schema() {
       // [pst]
       key("pst.angles_deg", K::string, "\"0:90:1\"", "deg", "Off-axis angles of the PST curve START:STOP:STEP (inclusive); the albedo spectrum is binned no wider than this step"),
       key("pst.azimuths_deg", K::number_list, "[0.0]", "deg", "Source azimuths psi about the boresight (one value: the curve is taken as axially symmetric)", -360, 360),
-      key("pst.method", K::string, "\"adjoint\"", "", "PST estimator (adjoint: one set of backward paths gives every angle)", -1e308, 1e308, {"forward", "adjoint"}),
+      key("pst.method", K::string, "\"adjoint\"", "", "PST estimator (adjoint: one set of backward paths gives every angle; adjoint-binned: the same with escape directions sampled through the entrance opening, the PST averaged over bins about each angle)", -1e308, 1e308, {"forward", "adjoint", "adjoint-binned"}),
+      key("pst.bin_deg", K::number, "", "deg", "method = \"adjoint-binned\": full width of the off-axis bin about each angle (default: the smaller of 0.5 and the angle step)", 1e-3, 10),
+      key("pst.bin_psi_deg", K::number, "", "deg", "method = \"adjoint-binned\": full width of the azimuth bin (default: 360, the whole ring, with an axially symmetric receiver; required with a non-round focal mask)", 1e-3, 360),
       key("pst.rays", K::integer, "500000", "", "Paths per receiver (adjoint) or per angle (forward)", 1, 1e12),
       key("pst.target_rel_err", K::number, "", "", fmt::format("Stop a PST curve once every angle's 1 sigma is at most this fraction of its PST (checked after each chunk of {} paths per angle; rays is then the most traced)", raytrace::kBlocksPerChunk * raytrace::kPathsPerBlock), 1e-6, 1),
       key("pst.max_order", K::integer, "6", "", "Maximum scatter order traced (the truncated power is reported)", 1, 100),

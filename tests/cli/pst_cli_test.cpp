@@ -271,4 +271,45 @@ TEST(PstCli, TargetRelativeErrorStopsEarlyAndEqualsARunOfThatLength) {
   fs::remove_all(dir);
 }
 
+// --method adjoint-binned: the JSON names the method and the bins (default 0.5° ring bins at a
+// 0.5° step, the --bin-deg given otherwise), the direct part on a vaned tube is the same light as
+// the plain adjoint's (within 4σ at each of 21 angles), and bins with another method, or a non-round focal mask without
+// --bin-psi-deg, exit 2 naming the flag.
+TEST(PstCli, AdjointBinnedReportsItsBinsAndRefusesWhatItCannotBin) {
+  const fs::path dir = scratch();
+  const fs::path mesh = write_tube_obj(dir);
+  const std::string base = "pst --baffle " + mesh.string() + " --material '*=lambertian:0.3' --rays 20000 --json";
+  const CliRun binned = run(base + " --angles 0:10:0.5 --method adjoint-binned");
+  ASSERT_EQ(binned.code, 0) << binned.err;
+  const auto j = nlohmann::json::parse(binned.out);
+  EXPECT_EQ(j["method"], "adjoint-binned");
+  EXPECT_NEAR(j["bins"]["theta_deg"].get<double>(), 0.5, 1e-9);
+  EXPECT_EQ(j["bins"]["psi_deg"].get<double>(), 360.0);
+  const CliRun plain = run(base + " --angles 0:10:0.5 --method adjoint");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  const auto k = nlohmann::json::parse(plain.out);
+  EXPECT_TRUE(k["bins"].is_null());
+  ASSERT_EQ(j["points"].size(), k["points"].size());
+  for (std::size_t i = 0; i < j["points"].size(); ++i) {
+    const auto& a = j["points"][i];
+    const auto& b = k["points"][i];
+    EXPECT_NEAR(a["direct"].get<double>(), b["direct"].get<double>(),
+                4 * std::hypot(a["pst_err"].get<double>(), b["pst_err"].get<double>()) + 1e-12)
+        << a["theta_deg"];  // 4σ: 21 comparisons
+  }
+  const CliRun wide = run(base + " --angles 30 --method adjoint-binned --bin-deg 2");
+  ASSERT_EQ(wide.code, 0) << wide.err;
+  EXPECT_NEAR(nlohmann::json::parse(wide.out)["bins"]["theta_deg"].get<double>(), 2.0, 1e-12);
+
+  const CliRun forward = run(base + " --angles 30 --method forward --bin-deg 1");
+  EXPECT_EQ(forward.code, 2);
+  EXPECT_NE(forward.err.find("--bin-deg"), std::string::npos) << forward.err;
+  const CliRun slit = run(base + " --angles 30 --method adjoint-binned --receiver focal --mask nslit");
+  EXPECT_EQ(slit.code, 2);
+  EXPECT_NE(slit.err.find("--bin-psi-deg"), std::string::npos) << slit.err;
+  const CliRun slit_ok = run(base + " --angles 30 --method adjoint-binned --receiver focal --mask nslit --bin-psi-deg 30");
+  EXPECT_EQ(slit_ok.code, 0) << slit_ok.err;
+  fs::remove_all(dir);
+}
+
 }  // namespace
