@@ -115,8 +115,7 @@ void setup_optics(RunSetup& r) {
                 "lumps the scatter of the ideal lens (model = \"ideal\"); a traced lens's surfaces scatter by their "
                 "lens-file keys (scatter, roughness_nm, cleanliness_level) or optics.surface_scatter");
   } else {
-    for (const char* key : {"optics.lens_file", "optics.image_plane", "optics.detector_reflectance", "optics.lens_gap_mm",
-                            "optics.surface_scatter"})
+    for (const std::string& key : lens_model_keys())
       if (s.given(key)) key_error(s, key, "applies to model = \"lens\" only (optics.model is \"ideal\")");
     const std::string model = s.string("optics.lens_scatter");
     if (s.given("optics.wavelength_nm") && model == "none")

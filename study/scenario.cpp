@@ -338,6 +338,12 @@ std::string Scenario::to_toml() const {
   return out.str();
 }
 
+const std::vector<std::string>& lens_model_keys() {
+  static const std::vector<std::string> keys = {"optics.lens_file", "optics.image_plane", "optics.detector_reflectance",
+                                                "optics.lens_gap_mm", "optics.surface_scatter"};
+  return keys;
+}
+
 std::string scenario_reference() {
   std::ostringstream out;
   out << "# stray scenario reference: every key with its unit and default.\n"
@@ -356,8 +362,11 @@ std::string scenario_reference() {
     if (!s.choices.empty()) out << " (one of: " << fmt::format("{}", fmt::join(s.choices, ", ")) << ")";
     if (s.min > -1e308 || s.max < 1e308) out << fmt::format(" (range {} .. {})", s.min, s.max);
     out << "\n";
+    const auto& lens_only = lens_model_keys();
     if (s.default_toml.empty())
       out << "# " << name << " = (no default: optional)\n";
+    else if (std::find(lens_only.begin(), lens_only.end(), s.path) != lens_only.end())
+      out << "# " << name << " = " << s.default_toml << "  (with model = \"lens\" only)\n";
     else
       out << name << " = " << s.default_toml << "\n";
   }

@@ -90,7 +90,12 @@ std::vector<std::string> scatter_model_terms(const std::string& model);
 // quoted: {length_mm = 262.5, vanes = "auto"}.
 std::string toml_inline_table(const std::map<std::string, std::string>& table);
 
-// The schema as a commented TOML document: every key with its unit, default and meaning.
+// The schema as a commented TOML document: every key with its unit, default and meaning. Keys
+// that apply to optics.model = "lens" only are printed commented out, so that the document is
+// itself a scenario `stray run` accepts.
 std::string scenario_reference();
+
+// The [optics] keys that apply to model = "lens" only (giving one with the ideal lens exits 2).
+const std::vector<std::string>& lens_model_keys();
 
 }  // namespace stray::study

@@ -57,6 +57,11 @@ TEST(RunCli, PrintDefaults) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("[pst]"), std::string::npos);
   EXPECT_NE(r.out.find("requirement_w_m2 = 1e-7"), std::string::npos);
+  // The printed reference is itself a scenario the commands accept (lens-only keys commented out).
+  const fs::path reference = write_scenario("reference.toml", r.out);
+  const CliRun pst = run("pst --scenario " + reference.string() + " --angles 30 --rays 2000 --json");
+  EXPECT_EQ(pst.code, 0) << pst.err;
+  EXPECT_NE(r.out.find("# image_plane = \"file\"  (with model = \"lens\" only)"), std::string::npos);
 }
 
 TEST(RunCli, BadScenariosExit2NamingKeyAndLineAndWriteNothing) {
