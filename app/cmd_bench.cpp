@@ -7,9 +7,10 @@
 //  - fom: 1/(rel_err²·seconds) at 20°, 30°, 45°, 60° for forward-analog, forward (NEE), adjoint
 //    and adjoint-binned (an adjoint's seconds are those of one run that gives all four angles);
 //  - thread_speedup: forward NEE at 30°, time on 1 thread / time on 2 threads;
-//  - full_curve_seconds: adjoint-binned curve 0:90:0.5 to 5 % relative error at every point with
+//  - full_curve_seconds: adjoint curve 0:90:0.5 to 5 % relative error at every point with
 //    PST ≥ 1e-9: a pilot run sizes the path count, then the full run; both are counted; the
-//    whole-curve FOM (fom_full_curve) of that run against the forward methods' single-angle FOM / 181;
+//    whole-curve FOM (fom_full_curve) of that run against the forward methods' single-angle FOM / 181
+//    (the plain adjoint: the binned one's 90° bin straddles the horizon, docs/model.md §1.11);
 //  - lens: forward focal PST at 10°, 30° and 60° (paths/s, all threads) through the ideal lens
 //    (f = 100 mm) and through the traced 6-element Double Gauss of assets/lenses (its barrel, mounts
 //    and edges generated, materials lambertian:0.04), both with the 3° × 6° field rectangle as the
@@ -20,7 +21,7 @@
 //    scatter on each of its surfaces (roughness:1+cl:300: aimed next-event estimation at every
 //    crossing); slowdown_percent over the three angles;
 //  - peak_rss_mb: the peak resident memory of the bench process (getrusage);
-//  - goals: issue 16's aims against the figures above (the binned adjoint's whole-curve FOM over forward
+//  - goals: issue 16's aims against the figures above (the adjoint's whole-curve FOM over forward
 //    NEE at 30°, 45° and 60°, ≥ 10; the full curve, ≤ 15 s; peak memory, ≤ 200 MB).
 #include <sys/resource.h>
 
@@ -293,7 +294,7 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
   }
 
   // The whole default curve to the target error, adjoint.
-  log_info("bench: full curve 0:90:0.5 to {:g} % where PST >= {:g} (adjoint-binned)", 100 * o.target_rel_err, o.pst_floor);
+  log_info("bench: full curve 0:90:0.5 to {:g} % where PST >= {:g} (adjoint)", 100 * o.target_rel_err, o.pst_floor);
   {
     std::vector<raytrace::SourceDirection> dirs;
     for (int k = 0; k <= 180; ++k) dirs.push_back({deg_to_rad(0.5 * k), 0.0});
@@ -307,28 +308,28 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
     opt.seed = global.seed;
     opt.paths_per_angle = count(20'000);
     const auto t0 = Clock::now();
-    raytrace::PstCurve c = raytrace::estimate_adjoint_binned(problem, dirs, opt);
+    raytrace::PstCurve c = raytrace::estimate_adjoint(problem, dirs, opt);
     const std::uint64_t pilot_paths = opt.paths_per_angle;
     // Size the next run from the worst error seen (error ∝ 1/√paths), with 20 % to spare; every
     // run's time counts.
     for (int run = 0; run < 4 && worst(c) > o.target_rel_err; ++run) {
       const double ratio = worst(c) / o.target_rel_err;
       opt.paths_per_angle = static_cast<std::uint64_t>(std::ceil(static_cast<double>(opt.paths_per_angle) * 1.2 * ratio * ratio));
-      c = raytrace::estimate_adjoint_binned(problem, dirs, opt);
+      c = raytrace::estimate_adjoint(problem, dirs, opt);
     }
     const double t = seconds_since(t0);
-    // Whole-curve figures of merit: the binned adjoint's from this run (its time buys all 181 angles);
+    // Whole-curve figures of merit: the adjoint's from this run (its time buys all 181 angles);
     // the forward methods' from their single-angle runs above, whose cost per curve is the
     // number of angles times the single-angle time at the same error.
     nlohmann::json curve_fom;
     for (std::size_t i = 0; i < fom_angles.size(); ++i) {
       const std::string key = fmt::format("{:g}", fom_angles[i]);
       const auto k = static_cast<std::size_t>(std::lround(fom_angles[i] / 0.5));
-      curve_fom["adjoint-binned"][key] = fom(c.points[k], t);
+      curve_fom["adjoint"][key] = fom(c.points[k], t);
       for (const char* m : {"forward", "forward-analog"})
         curve_fom[m][key] = fom_json[m][key].get<double>() / static_cast<double>(dirs.size());
       const double fwd = curve_fom["forward"][key].get<double>();
-      curve_fom["adjoint_over_forward"][key] = fwd > 0 ? curve_fom["adjoint-binned"][key].get<double>() / fwd : 0.0;
+      curve_fom["adjoint_over_forward"][key] = fwd > 0 ? curve_fom["adjoint"][key].get<double>() / fwd : 0.0;
     }
     j["fom_full_curve"] = curve_fom;
     std::size_t above = 0;
@@ -383,7 +384,7 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
     fmt::print("\n");
   }
   fmt::print("  whole-curve figure of merit (181 angles):\n");
-  for (const char* m : {"forward-analog", "forward", "adjoint-binned", "adjoint_over_forward"}) {
+  for (const char* m : {"forward-analog", "forward", "adjoint", "adjoint_over_forward"}) {
     fmt::print("    {:<15}", m);
     for (double a : fom_angles) fmt::print("{:12.4g}", j["fom_full_curve"][m][fmt::format("{:g}", a)].get<double>());
     fmt::print("\n");
