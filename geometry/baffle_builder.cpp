@@ -28,6 +28,7 @@ BaffleSpec default_spec(BafflePreset preset) {
   s.segments = 128;
   s.vane_thickness_m = 1.0 * kMmToM;
   s.bevel_angle_rad = deg_to_rad(45.0);
+  s.tip_radius_m = 0.025 * kMmToM;  // a machined knife edge is never sharp (issue 16)
   s.tip_clearance_m = 0.5 * kMmToM;
   s.min_gap_m = 1.0 * kMmToM;
   s.exit_radius_m = 28.0 * kMmToM;
@@ -133,6 +134,12 @@ const std::vector<KeyHandler>& key_handlers() {
         length_key(&BaffleSpec::vane_thickness_m));
     add("bevel_angle_deg", "deg", deg(v.bevel_angle_rad), "knife-edge bevel angle from the vane plane (bevel faces the exit)",
         kVaned, [](BaffleSpec& s, const std::string& x) { s.bevel_angle_rad = deg_to_rad(parse_in("", x, 0, 90, true, true)); });
+    add("tip_radius_mm", "mm", mm(v.tip_radius_m),
+        "radius of the rounded knife edges of vanes and lip (0: sharp); the innermost point stays at the aperture radius",
+        kVaned, [](BaffleSpec& s, const std::string& x) { s.tip_radius_m = kMmToM * parse_in("", x, 0, kHuge, false, true); });
+    add("tip_land_mm", "mm", mm(v.tip_land_m),
+        "height of the cylindrical land at each knife edge, below the top face (0: none; its two corners are rounded by tip_radius_mm)",
+        kVaned, [](BaffleSpec& s, const std::string& x) { s.tip_land_m = kMmToM * parse_in("", x, 0, kHuge, false, true); });
     add("tip_clearance_mm", "mm", mm(v.tip_clearance_m), "radial gap between vane tips and the field envelope", kVaned,
         [](BaffleSpec& s, const std::string& x) { s.tip_clearance_m = kMmToM * parse_in("", x, 0, kHuge, false, true); });
     add("min_gap_mm", "mm", mm(v.min_gap_m), "least clear gap between neighbouring vanes", kVaned,
@@ -209,6 +216,8 @@ std::optional<double> baffle_key_value(const BaffleSpec& s, const std::string& k
       {"vane_thickness_mm", [&] { return s.vane_thickness_m * kMToMm; }},
       {"bevel_angle_deg", [&] { return rad_to_deg(s.bevel_angle_rad); }},
       {"tip_clearance_mm", [&] { return s.tip_clearance_m * kMToMm; }},
+      {"tip_radius_mm", [&] { return s.tip_radius_m * kMToMm; }},
+      {"tip_land_mm", [&] { return s.tip_land_m * kMToMm; }},
       {"min_gap_mm", [&] { return s.min_gap_m * kMToMm; }},
       {"exit_radius_mm", [&] { return s.exit_radius_m * kMToMm; }},
       {"field_x_deg", [&] { return rad_to_deg(s.field_x_rad); }},

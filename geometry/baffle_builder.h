@@ -21,8 +21,10 @@
 //             The wide front stage keeps the entrance-lip and front-wall glints far from the axis;
 //             the step is a large baffle stop that hides the whole front wall from the exit
 //             aperture below a line, so the front stage needs few vanes.
-// Knife-edge vane profile in (r, z): the sharp edge at the aperture radius on the top face
-// (facing the entrance), a bevel at `bevel_angle` from the vane plane facing the exit aperture
+// Knife-edge vane profile in (r, z): the edge at the aperture radius on the top face (facing the
+// entrance; rounded with `tip_radius_mm`, 25 µm by default, and with an optional cylindrical land
+// `tip_land_mm` below it, the innermost point staying at the aperture radius), a bevel at
+// `bevel_angle` from the vane plane facing the exit aperture
 // (so no directly lit surface but the edge faces the optics), the root embedded half a wall into
 // the tube wall (no crack for light at the root). Surfaces of revolution are N-gons
 // (N = `segments`) whose facets are tangent to the nominal circles (vertices at r / cos(π/N)):
@@ -66,6 +68,8 @@ struct BaffleSpec {
   std::optional<double> vane_aperture_m;  // fixed vane aperture radius; else envelope + clearance
   std::optional<double> entrance_radius_m;  // fixed entrance-lip aperture; else envelope + clearance
   double vane_thickness_m = 0.0, bevel_angle_rad = 0.0, tip_clearance_m = 0.0, min_gap_m = 0.0;
+  double tip_radius_m = 0.0;  // radius of the knife edges' rounded corners (0: sharp)
+  double tip_land_m = 0.0;    // height of the cylindrical land at each knife edge (0: none)
   double exit_radius_m = 0.0;
   double field_x_rad = 0.0, field_y_rad = 0.0, field_margin_rad = 0.0;
   double field_half_angle_rad = 0.0;  // explicit, or half-diagonal of the field + margin
