@@ -310,13 +310,16 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
           }
           if (!sample_escape && !model.is_specular()) {
             for (std::size_t j = 0; j < n_dirs; ++j) {
-              const double cos_s = towards[j].dot(n);
+              // Binned: a direction uniform in the bin (its expectation is the bin's average, as
+              // for the escape samples); else the direction itself.
+              const Eigen::Vector3d sj = binned ? bins->sample(j, rng.uniform(), rng.uniform()) : towards[j];
+              const double cos_s = sj.dot(n);
               if (cos_s <= 0) continue;
-              const double f = model.eval(frame.to_local(towards[j]), wo);
+              const double f = model.eval(frame.to_local(sj), wo);
               if (f <= 0) continue;
-              const double w = shadow_weight(p, towards[j]);
+              const double w = shadow_weight(p, sj);
               if (w == 0) continue;
-              Ray shadow{scene.leave_surface(p, n, towards[j]), towards[j]};
+              Ray shadow{scene.leave_surface(p, n, sj), sj};
               if (scene.occluded(shadow)) continue;
               score(j, start.weight * throughput * f * cos_s * w);
             }

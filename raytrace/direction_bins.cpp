@@ -24,6 +24,13 @@ DirectionBins::DirectionBins(std::span<const SourceDirection> directions, double
   std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return centre_[a] < centre_[b]; });
 }
 
+Eigen::Vector3d DirectionBins::sample(std::size_t k, double u1, double u2) const {
+  const double c_hi = std::cos(lo_[k]), c_lo = std::cos(hi_[k]);
+  const double cz = c_lo + (c_hi - c_lo) * u1, sz = std::sqrt(std::max(0.0, 1 - cz * cz));
+  const double psi = psi_[k] + (2 * u2 - 1) * half_psi_;
+  return {sz * std::cos(psi), sz * std::sin(psi), cz};
+}
+
 bool DirectionBins::full_ring() const { return half_psi_ >= kPi; }
 
 double DirectionBins::wrap(double a) { return std::remainder(a, 2 * kPi); }

@@ -36,6 +36,8 @@ class DirectionBins {
     }
   }
   double solid_angle_sr(std::size_t k) const { return 1.0 / inv_solid_angle_[k]; }
+  // A direction uniform (in solid angle) in bin k, from two uniform numbers in [0, 1).
+  Eigen::Vector3d sample(std::size_t k, double u1, double u2) const;
   double theta_width_rad() const { return 2 * half_theta_; }
   double psi_width_rad() const { return 2 * half_psi_; }
   bool full_ring() const;

@@ -132,7 +132,7 @@ void expect_scattered_agreement(const PstProblem& problem, const std::vector<Sou
     const auto& b = other.points[i].scattered;
     EXPECT_NEAR(a.mean, b.mean, 3 * std::hypot(a.std_error, b.std_error))
         << method_name(method) << " " << problem.receiver.name() << " θ " << fwd.points[i].theta_deg;
-    EXPECT_LT(b.rel_error(), 0.1);  // a meaningful comparison, not two noisy zeros
+    EXPECT_LT(b.rel_error(), 0.15);  // a meaningful comparison, not two noisy zeros
     EXPECT_NEAR(fwd.points[i].direct.mean, other.points[i].direct.mean,
                 3 * std::hypot(fwd.points[i].direct.std_error, other.points[i].direct.std_error) + 1e-15);
     std::printf("%s %s θ=%4.1f forward %.4e ± %.1e   %.4e ± %.1e\n", method_name(method), problem.receiver.name(),
