@@ -294,7 +294,7 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
             tallies[j].by_mechanism[mechanism] += v;
           };
           // The binned method samples escape directions only from vertices deep in the baffle (a
-          // small sky, reached by few fixed directions); near the top each direction's shadow ray
+          // small sky, reached by few fixed directions); near the top, one shadow ray per bin
           // (most of them see the sky there).
           const bool sample_escape = binned && escape->cap().z_m - p.z() > kNearTop * escape->cap().radius_m;
           for (int m = 0; sample_escape && !model.is_specular() && m < kEscapeSamples; ++m) {

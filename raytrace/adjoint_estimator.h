@@ -25,12 +25,17 @@
 // with probability q = 1/2, from an incoming direction sampled from the scatter (its weight/q).
 // Each path uses Rng(seed, kAdjointStream, path index); blocks merge in a fixed order.
 //
+// Shadow rays towards directions whose ray misses the entrance cap (raytrace/escape_sampler.h)
+// are traced with probability 1/16 and weight 16 (unbiased; in a baffle closed at the sides all of
+// them are blocked, so the numbers are those without the roulette).
+//
 // estimate_adjoint_binned (issue 16, docs/model.md §1.11): the same paths, but at each vertex
-// (and at the lumped scatter's pupil) kEscapeSamples directions s are drawn from the escape
-// sampler (raytrace/escape_sampler.h: through the entrance opening, a cosine-weighted share for
-// the rest of the hemisphere) instead of one shadow ray per fixed direction; each unobstructed
-// one adds W0·β·f·cos θ_s/(M·p(s)·Ω_k) to every bin k about a requested direction that contains s
-// (raytrace/direction_bins.h, widths options.bin_theta_rad, options.bin_psi_rad). The scattered
+// deeper than one cap radius (and at the lumped scatter's pupil) kEscapeSamples directions s are
+// drawn from the escape sampler (through the entrance opening, a cosine-weighted share for the
+// rest of the hemisphere) instead of one shadow ray per fixed direction; each unobstructed one
+// adds W0·β·f·cos θ_s/(M·p(s)·Ω_k) to every bin k about a requested direction that contains s
+// (raytrace/direction_bins.h, widths options.bin_theta_rad, options.bin_psi_rad). Vertices nearer
+// the top send one shadow ray per bin, towards a direction drawn uniformly in it. The scattered
 // part is then the PST averaged over each bin (a bin of 0.5° changes a PST falling a decade per
 // 5° by under 0.1 %, docs/model.md §1.11). At the exit receiver the direct part comes from the
 // exit side (raytrace/exit_direct.h, exact per direction); at the focal receiver from the
