@@ -14,6 +14,7 @@
 #include "raytrace/lens_scatter.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 
@@ -198,6 +199,11 @@ TEST(LensScatter, TubeInFrontOfTheScatteringPupil) {
   options.paths_per_angle = 300'000;
   const PstCurve fwd = compute_pst(problem, dirs, PstMethod::forward, options);
   const PstCurve adj = compute_pst(problem, dirs, PstMethod::adjoint, options);
+  // The binned adjoint samples escapes from the pupil: its bin average (0.5° × 10°) is the closed
+  // form's value within 3σ and 1 % (the curvature of the curve over the bin).
+  PstOptions binned_options = options;
+  binned_options.bin_psi_rad = deg_to_rad(10.0);
+  const PstCurve bin = compute_pst(problem, dirs, PstMethod::adjoint_binned, binned_options);
   const double hx = kHx, hy = kHy;
   const std::vector<std::string> names = problem.tally_part_names();
   ASSERT_EQ(names.size(), 3u);
@@ -216,6 +222,11 @@ TEST(LensScatter, TubeInFrontOfTheScatteringPupil) {
     avg /= n * n;
     const double t = dirs[k].theta_rad;
     const double exact = test::circle_overlap_m2(kA, kL * std::tan(t)) * std::cos(t) / (kF * kF) * avg;
+    const PstPoint& b = bin.points[k];
+    EXPECT_NEAR(b.pst.mean, exact, 3 * b.pst.std_error + 0.01 * exact) << "binned " << b.theta_deg;
+    EXPECT_LT(b.pst.std_error, 0.05 * exact) << "binned " << b.theta_deg;
+    std::printf("θ=%4.1f closed form %.4e  adjoint %.4e ± %.1e  binned %.4e ± %.1e\n", b.theta_deg, exact,
+                adj.points[k].pst.mean, adj.points[k].pst.std_error, b.pst.mean, b.pst.std_error);
     for (const PstCurve* c : {&fwd, &adj}) {
       const PstPoint& p = c->points[k];
       EXPECT_NEAR(p.pst.mean, exact, 3 * p.pst.std_error) << c->method << " " << p.theta_deg;
