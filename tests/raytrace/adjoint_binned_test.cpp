@@ -20,6 +20,7 @@
 #include "raytrace/escape_sampler.h"
 #include "raytrace/material_map.h"
 #include "raytrace/test_meshes.h"
+#include "raytrace/test_problem.h"
 
 namespace stray::raytrace {
 namespace {
@@ -99,10 +100,7 @@ TEST(EscapeSampler, DensityIsTheSampledOneAndTheCapIsTheLipOpening) {
 
 TEST(AdjointBinned, BareTubeDirectPartIsTheClosedFormUpToTheCutOff) {
   const Scene scene(test::mesh_of({test::tube_part("tube", kR, 0.0, kL, 256)}));
-  PstProblem problem;
-  problem.scene = &scene;
-  problem.materials = assign_materials({parse_material_rule("*=absorber", "test")}, scene.part_names());
-  problem.receiver = Receiver::exit_aperture(kR);
+  const PstProblem problem = test::problem_for(scene, "absorber", Receiver::exit_aperture(kR));
   PstOptions options;
   options.paths_per_angle = 100'000;
   // The cut-off is atan(2R/L) = 29.25°: at 29° less than 0.2 % of the exit still sees the sky.
@@ -170,10 +168,7 @@ TEST(AdjointBinned, SideOpeningIsSampledByTheShadowRoulette) {
   const Scene scene(test::mesh_of({test::tube_part("lower", kR, 0.0, 0.04, 64),
                                    test::tube_part("upper", kR, 0.06, kL, 64),
                                    test::annulus_part("lip", 0.024, 0.04, kL, 64, true)}));
-  PstProblem problem;
-  problem.scene = &scene;
-  problem.materials = assign_materials({parse_material_rule("*=lambertian:0.5", "test")}, scene.part_names());
-  problem.receiver = Receiver::exit_aperture(kR);
+  const PstProblem problem = test::problem_for(scene, "lambertian:0.5", Receiver::exit_aperture(kR));
   PstOptions options;
   options.paths_per_angle = 60'000;
   for (PstMethod m : {PstMethod::adjoint, PstMethod::adjoint_binned})

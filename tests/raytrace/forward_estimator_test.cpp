@@ -25,19 +25,14 @@
 #include "core/units.h"
 #include "raytrace/material_map.h"
 #include "raytrace/test_meshes.h"
+#include "raytrace/test_problem.h"
 
 namespace stray::raytrace {
 namespace {
 
 constexpr double kR = 0.028, kL = 0.1;
 
-PstProblem problem_for(const Scene& scene, const std::string& material, const Receiver& receiver) {
-  PstProblem p;
-  p.scene = &scene;
-  p.materials = assign_materials({parse_material_rule("*=" + material, "test")}, scene.part_names());
-  p.receiver = receiver;
-  return p;
-}
+using test::problem_for;
 
 std::vector<SourceDirection> directions_deg(std::initializer_list<double> thetas, double psi_deg = 0) {
   std::vector<SourceDirection> d;
