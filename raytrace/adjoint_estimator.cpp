@@ -199,8 +199,7 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
         Rng side_rng(options.seed, kSideShadowStream, path);  // apart, so the paths are those of any cap
         // The weight of the shadow ray from x towards s: 1 through the cap, else 1/chance or 0 (not traced).
         auto shadow_weight = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& s) {
-          if (cap.crossed_by(x, s)) return 1.0;
-          return side_rng.uniform() < kSideShadowChance ? 1.0 / kSideShadowChance : 0.0;
+          return side_roulette_weight(cap, x, s, kSideShadowChance, side_rng);
         };
         std::fill(scores.begin(), scores.end(), 0.0);
         Start start = start_on_receiver(problem, rng);

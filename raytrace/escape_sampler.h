@@ -35,6 +35,15 @@ struct EntranceCap {
 
 EntranceCap find_entrance_cap(const Scene& scene);
 
+// The weight of a shadow ray from x along s: 1 when it crosses the cap; else, since it can reach
+// the sky only through a side opening, 1/chance with probability `chance` (one draw) and 0 (not
+// traced) otherwise. Unbiased for any mesh.
+inline double side_roulette_weight(const EntranceCap& cap, const Eigen::Vector3d& x_m, const Eigen::Vector3d& s,
+                                   double chance, Rng& rng) {
+  if (cap.crossed_by(x_m, s)) return 1.0;
+  return rng.uniform() < chance ? 1.0 / chance : 0.0;
+}
+
 class EscapeSampler {
  public:
   explicit EscapeSampler(const EntranceCap& cap, double hemisphere_chance = 0.05);

@@ -62,12 +62,8 @@ double ExitDirect::sample(const Eigen::Vector3d& s, Rng& rng) const {
   // A ray that misses the cap can only leave through a side opening: traced with probability
   // side_chance (weight 1/side_chance), as the adjoint's shadow rays.
   const Eigen::Vector3d origin(y.x(), y.y(), 0.0);
-  double weight = 1.0;
-  if (!cap_.crossed_by(origin, s)) {
-    if (rng.uniform() >= side_chance_) return 0.0;
-    weight = 1.0 / side_chance_;
-  }
-  if (scene_.occluded(Ray{origin, s})) return 0.0;
+  const double weight = side_roulette_weight(cap_, origin, s, side_chance_, rng);
+  if (weight == 0 || scene_.occluded(Ray{origin, s})) return 0.0;
   return weight * s.z() / (exit_area * pdf);
 }
 
