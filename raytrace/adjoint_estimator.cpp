@@ -24,9 +24,10 @@ namespace {
 
 constexpr std::uint64_t kAdjointStream = 0xad701a7ULL;  // stream id apart from the forward angle indices
 constexpr double kPupilScatterChance = 0.5;  // lumped lens scatter: probability of the scattered branch
-constexpr std::uint64_t kExitDirectStream = 0xd1ec7e1ULL;  // the binned method's exit-side direct part
+constexpr std::uint64_t kExitDirectStream = 0xd1ec7e1ULL;  // the exit-side direct part
 constexpr std::uint64_t kSideShadowStream = 0x51de5ULL;      // shadow rays that miss the entrance cap
 constexpr double kSideShadowChance = 1.0 / 16;  // the chance of tracing a shadow ray that misses the cap
+constexpr std::uint64_t kDirectStride = 8, kDirectMinSamples = 512;  // the exit-side direct part's share of paths
 // Binned: escape directions sampled per vertex deeper than kNearTop cap radii below the cap (the
 // shallower vertices evaluate each direction: they see much of the sky, docs/model.md §1.11).
 constexpr int kEscapeSamples = 32;
@@ -144,7 +145,18 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
   if (binned) {
     bins.emplace(directions, bin_theta, bin_psi);
     escape.emplace(cap);
-    if (receiver.kind() == Receiver::Kind::exit) exit_direct.emplace(scene, receiver.aperture_radius_m(), cap, kSideShadowChance);
+  }
+  // At the exit receiver the direct part comes from the exit side, for each exact direction
+  // (raytrace/exit_direct.h): a point of the exit disk and one shadow ray, where a forward pass
+  // traced a source ray per direction, most of which end on the baffle (beyond the geometric
+  // cut-off all of them) — that pass cost the plain adjoint about two thirds of its time.
+  std::vector<ExitDirect::Direction> exit_directions;
+  // Its samples: a path in kDirectStride for each direction (with enough paths): the direct part
+  // is smooth and needs far fewer samples than the scattered part for the same error.
+  const std::uint64_t direct_stride = n_paths >= kDirectStride * kDirectMinSamples ? kDirectStride : 1;
+  if (receiver.kind() == Receiver::Kind::exit) {
+    exit_direct.emplace(scene, receiver.aperture_radius_m(), cap);
+    for (const Eigen::Vector3d& s : towards) exit_directions.push_back(exit_direct->prepare(s));
   }
 
   // Direct light (order 0): forward paths cut at the first surface.
@@ -181,10 +193,14 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
     if (direct) {
       for (std::size_t j = 0; j < n_dirs; ++j) direct->trace(j, block, slot_tallies[j]);
     } else {
+      // Each direction's direct part takes every direct_stride-th path (its own stratum of
+      // independent paths, so its tally's mean and error are those of that many samples).
       for (std::uint64_t path = first; path < last; ++path) {
         Rng rng(options.seed, kExitDirectStream, path);
+        const double miss_weight = side_miss_weight(kSideShadowChance, rng);
         for (std::size_t j = 0; j < n_dirs; ++j) {
-          const double v = exit_direct->sample(towards[j], rng);
+          if ((path + j) % direct_stride != 0) continue;
+          const double v = exit_direct->sample(exit_directions[j], miss_weight, rng);
           slot_tallies[j].by_order[0] += v;
           slot_tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::direct)] += v;
           slot_tallies[j].add_path(PathScore{v, 0.0});
@@ -197,9 +213,11 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
       for (std::uint64_t path = first; path < last; ++path) {
         Rng rng(options.seed, kAdjointStream, path);
         Rng side_rng(options.seed, kSideShadowStream, path);  // apart, so the paths are those of any cap
-        // The weight of the shadow ray from x towards s: 1 through the cap, else 1/chance or 0 (not traced).
+        // The weight of the shadow ray from x towards s: 1 through the cap, else that of the
+        // vertex's one side-roulette draw (1/chance or 0: not traced).
+        double miss_weight = 0.0;
         auto shadow_weight = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& s) {
-          return side_roulette_weight(cap, x, s, kSideShadowChance, side_rng);
+          return side_roulette_weight(cap, x, s, miss_weight);
         };
         std::fill(scores.begin(), scores.end(), 0.0);
         Start start = start_on_receiver(problem, rng);
@@ -229,6 +247,7 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
             for (std::size_t i = 0; i < lens->term_count(); ++i) per_term[i] /= f;
             bins->for_each_bin(e.direction, [&](std::size_t j, double inv_omega) { score_pupil(j, v * inv_omega); });
           }
+          miss_weight = side_miss_weight(kSideShadowChance, side_rng);
           for (std::size_t j = 0; !binned && j < n_dirs && options.max_order >= 1; ++j) {
             const double cos_in = towards[j].z();
             if (cos_in <= 0) continue;
@@ -308,16 +327,17 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
             bins->for_each_bin(e.direction, [&](std::size_t j, double inv_omega) { score(j, v * inv_omega); });
           }
           if (!sample_escape && !model.is_specular()) {
+            miss_weight = side_miss_weight(kSideShadowChance, side_rng);
             for (std::size_t j = 0; j < n_dirs; ++j) {
               // Binned: a direction uniform in the bin (its expectation is the bin's average, as
               // for the escape samples); else the direction itself.
               const Eigen::Vector3d sj = binned ? bins->sample(j, rng.uniform(), rng.uniform()) : towards[j];
               const double cos_s = sj.dot(n);
               if (cos_s <= 0) continue;
+              const double w = shadow_weight(p, sj);  // the cheapest test that ends most directions
+              if (w == 0) continue;
               const double f = model.eval(frame.to_local(sj), wo);
               if (f <= 0) continue;
-              const double w = shadow_weight(p, sj);
-              if (w == 0) continue;
               Ray shadow{scene.leave_surface(p, n, sj), sj};
               if (scene.occluded(shadow)) continue;
               score(j, start.weight * throughput * f * cos_s * w);

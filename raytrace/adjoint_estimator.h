@@ -10,9 +10,12 @@
 // x towards s_j leaves the scene unobstructed. Continuation samples the (reciprocal) scatter
 // model, with the same Russian roulette and maximum order as the forward method; an adjoint ray
 // that crosses the aperture disk going down ends (the optics absorb it).
-// The scattered part comes from the adjoint paths; the direct part (order 0) from a forward pass
-// limited to order 0 (one ray per path). Paths whose vertex nearest the source is a mirror are
-// not sampled (a delta lobe never connects to a point source): use the forward method for mirror
+// The scattered part comes from the adjoint paths. The direct part (order 0), at the exit
+// receiver, from the exit side (raytrace/exit_direct.h, exact per direction): each direction
+// from every 8th path (its own stratum, its own count), a point of the exit disk and one shadow
+// ray (with fewer than 4096 paths, every path); at the focal receiver from a forward pass limited
+// to order 0 (one ray per path). Paths whose vertex nearest the source is a mirror are not
+// sampled (a delta lobe never connects to a point source): use the forward method for mirror
 // parts. Through a traced lens the adjoint path refracts and reflects through the optics (the same
 // Fresnel roulette, raytrace/dielectric_interface.h) and starts on the detector mask (a uniform
 // point, a cosine-weighted direction up, W0 = π(1 − R_det)); a vertex lit only through the lens
@@ -26,8 +29,9 @@
 // Each path uses Rng(seed, kAdjointStream, path index); blocks merge in a fixed order.
 //
 // Shadow rays towards directions whose ray misses the entrance cap (raytrace/escape_sampler.h)
-// are traced with probability 1/16 and weight 16 (unbiased; in a baffle closed at the sides all of
-// them are blocked, so the numbers are those without the roulette).
+// are traced with probability 1/16 and weight 16, one draw per vertex for all of them (unbiased;
+// in a baffle closed at the sides all of them are blocked, so the numbers are those without the
+// roulette).
 //
 // estimate_adjoint_binned (issue 16, docs/model.md §1.11): the same paths, but at each vertex
 // deeper than one cap radius (and at the lumped scatter's pupil) kEscapeSamples directions s are
@@ -37,9 +41,7 @@
 // (raytrace/direction_bins.h, widths options.bin_theta_rad, options.bin_psi_rad). Vertices nearer
 // the top send one shadow ray per bin, towards a direction drawn uniformly in it. The scattered
 // part is then the PST averaged over each bin (a bin of 0.5° changes a PST falling a decade per
-// 5° by under 0.1 %, docs/model.md §1.11). At the exit receiver the direct part comes from the
-// exit side (raytrace/exit_direct.h, exact per direction); at the focal receiver from the
-// forward order-0 pass as above.
+// 5° by under 0.1 %, docs/model.md §1.11). The direct part as above (exact per direction).
 #include <span>
 
 #include "raytrace/pst_problem.h"

@@ -19,17 +19,26 @@ namespace stray::raytrace {
 
 class ExitDirect {
  public:
-  // side_chance: the probability of tracing a ray that misses the cap (raytrace/adjoint_estimator.h).
-  ExitDirect(const Scene& scene, double exit_radius_m, const EntranceCap& cap, double side_chance,
-             double whole_disk_chance = 0.05);
-  // One sample of cos θ·V(y, s)/(πR_e²·p(y)) for the unit direction s towards the source.
-  double sample(const Eigen::Vector3d& towards_source, Rng& rng) const;
+  ExitDirect(const Scene& scene, double exit_radius_m, const EntranceCap& cap, double whole_disk_chance = 0.05);
+
+  // What does not depend on the sample, for one direction s: the lens and its bounding box.
+  struct Direction {
+    Eigen::Vector3d s = Eigen::Vector3d::UnitZ();  // unit, towards the source
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // of the cap's projection along s
+    Eigen::Vector2d u = Eigen::Vector2d::UnitX(), v = Eigen::Vector2d::UnitY();  // box axes
+    double u0 = 0, u1 = 0, half = 0;  // box: [u0, u1] along u, [−half, half] along v
+    double lens_area_m2 = 0, lens_chance = 0;
+  };
+  Direction prepare(const Eigen::Vector3d& towards_source) const;
+  // One sample of cos θ·V(y, s)/(πR_e²·p(y)); miss_weight: the weight of a ray that misses the
+  // cap, from the sample's one side-roulette draw (raytrace/escape_sampler.h: 1/chance or 0).
+  double sample(const Direction& d, double miss_weight, Rng& rng) const;
 
  private:
   const Scene& scene_;
   double exit_radius_m_;
   EntranceCap cap_;
-  double side_chance_, whole_disk_chance_;
+  double whole_disk_chance_;
 };
 
 // Area of the intersection of two disks of radii r1, r2 whose centres are d apart.
