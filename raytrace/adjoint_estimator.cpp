@@ -18,6 +18,7 @@
 #include "raytrace/escape_sampler.h"
 #include "raytrace/exit_direct.h"
 #include "raytrace/forward_estimator.h"
+#include "raytrace/sky_predictor.h"
 
 namespace stray::raytrace {
 namespace {
@@ -25,8 +26,8 @@ namespace {
 constexpr std::uint64_t kAdjointStream = 0xad701a7ULL;  // stream id apart from the forward angle indices
 constexpr double kPupilScatterChance = 0.5;  // lumped lens scatter: probability of the scattered branch
 constexpr std::uint64_t kExitDirectStream = 0xd1ec7e1ULL;  // the exit-side direct part
-constexpr std::uint64_t kSideShadowStream = 0x51de5ULL;      // shadow rays that miss the entrance cap
-constexpr double kSideShadowChance = 1.0 / 16;  // the chance of tracing a shadow ray that misses the cap
+constexpr std::uint64_t kSideShadowStream = 0x51de5ULL;      // the roulette of shadow rays predicted blocked
+constexpr double kSideShadowChance = 1.0 / 64;  // the chance of tracing a shadow ray predicted blocked
 constexpr std::uint64_t kDirectStride = 8, kDirectMinSamples = 512;  // the exit-side direct part's share of paths
 // Binned: escape directions sampled per vertex deeper than kNearTop cap radii below the cap (the
 // shallower vertices evaluate each direction: they see much of the sky, docs/model.md §1.11).
@@ -70,6 +71,97 @@ Start start_on_receiver(const PstProblem& problem, Rng& rng) {
   }
   return s;
 }
+
+// One adjoint path's scattered scores by direction. Only the directions it scored are folded into
+// their tallies when it ends; the block adds the others as empty paths (the same sums: a zero
+// score adds nothing but the path count), so a path costs its scores, not the grid size.
+class PathScores {
+ public:
+  explicit PathScores(std::size_t n) : value_(n, 0.0), scored_(n, 0), paths_scored_(n, 0) {}
+  void add(std::size_t j, double v) {
+    if (!scored_[j]) {
+      scored_[j] = 1;
+      touched_.push_back(j);
+    }
+    value_[j] += v;
+  }
+  void end_path(std::span<Tally> tallies) {
+    for (std::size_t j : touched_) {
+      tallies[j].add_path(PathScore{0.0, value_[j]});
+      ++paths_scored_[j];
+      value_[j] = 0.0;
+      scored_[j] = 0;
+    }
+    touched_.clear();
+  }
+  void end_block(std::span<Tally> tallies, std::uint64_t block_paths) {
+    for (std::size_t j = 0; j < tallies.size(); ++j) {
+      tallies[j].add_empty_paths(block_paths - paths_scored_[j]);
+      paths_scored_[j] = 0;
+    }
+  }
+
+ private:
+  std::vector<double> value_;
+  std::vector<std::uint8_t> scored_;
+  std::vector<std::size_t> touched_;
+  std::vector<std::uint64_t> paths_scored_;
+};
+
+// The plain adjoint's directions as fans of equal azimuth ψ, each sorted by θ: from a vertex,
+// the directions whose rays cross the entrance cap are one run of a fan's θ (the cap is a disk),
+// found by solving |x_xy + dz·tan θ·(cos ψ, sin ψ)| = R_c, so a vertex visits those only.
+class DirectionFans {
+ public:
+  explicit DirectionFans(std::span<const SourceDirection> directions) {
+    std::vector<std::size_t> order(directions.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      if (directions[a].psi_rad != directions[b].psi_rad) return directions[a].psi_rad < directions[b].psi_rad;
+      return directions[a].theta_rad < directions[b].theta_rad;
+    });
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const SourceDirection& d = directions[order[k]];
+      if (fans_.empty() || d.psi_rad != fans_.back().psi_rad) fans_.push_back({d.psi_rad, {std::cos(d.psi_rad), std::sin(d.psi_rad)}, {}, {}});
+      fans_.back().index.push_back(order[k]);
+      fans_.back().theta.push_back(d.theta_rad);
+    }
+  }
+  // Calls f(j) for every direction j whose ray from x may cross the cap (a superset: the caller
+  // tests each exactly), or for every direction when `all`.
+  template <class F>
+  void for_each(const Eigen::Vector3d& x, const EntranceCap& cap, bool all, F&& f) const {
+    for (const Fan& fan : fans_) {
+      std::size_t lo = 0, hi = fan.index.size();
+      if (!all) {
+        // (dz·τ)² + 2·dz·τ·(x_xy·a) + |x_xy|² − R² ≤ 0 for τ = tan θ ≥ 0.
+        const double dz = cap.z_m - x.z();
+        if (!(dz > 0)) continue;
+        const double b = x.x() * fan.axis.x() + x.y() * fan.axis.y();
+        const double c = x.x() * x.x() + x.y() * x.y() - cap.radius_m * cap.radius_m;
+        const double disc = b * b - c;  // of (dz·τ)² + 2b·(dz·τ) + c
+        if (disc < 0) continue;
+        const double u_hi = -b + std::sqrt(disc);
+        if (u_hi < 0) continue;
+        const double u_lo = std::max(0.0, -b - std::sqrt(disc));
+        constexpr double kMargin = 1e-9;  // rad: the exact test decides at the ends
+        const double t_lo = std::atan(u_lo / dz) - kMargin, t_hi = std::atan(u_hi / dz) + kMargin;
+        lo = static_cast<std::size_t>(std::lower_bound(fan.theta.begin(), fan.theta.end(), t_lo) - fan.theta.begin());
+        hi = static_cast<std::size_t>(std::upper_bound(fan.theta.begin(), fan.theta.end(), t_hi) - fan.theta.begin());
+      }
+      for (std::size_t k = lo; k < hi; ++k) f(fan.index[k]);
+    }
+  }
+
+ private:
+  struct Fan {
+    double psi_rad;
+    Eigen::Vector2d axis;
+    std::vector<std::size_t> index;  // direction indices, by θ
+    std::vector<double> theta;
+  };
+  std::vector<Fan> fans_;
+};
 
 // The adjoint's scattered estimate `point` combined with the forward pass's direct part `d`.
 PstPoint combine_parts(PstPoint point, const PstPoint& d) {
@@ -138,10 +230,13 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
   std::optional<ExitDirect> exit_direct;
   const std::pair<double, double> widths = binned ? bin_widths(directions, receiver, options) : std::pair{0.0, 0.0};
   const double bin_theta = widths.first, bin_psi = widths.second;
-  // Shadow rays towards fixed directions that miss the entrance cap are traced with probability
-  // kSideShadowChance (weight 1/chance): unbiased for any mesh, and in a baffle closed at the sides
-  // (where all of them are blocked) it saves most of the rays.
+  // Shadow rays predicted blocked (they miss the entrance cap, or cross an opaque ring of the
+  // baffle: raytrace/sky_predictor.h) are traced with probability kSideShadowChance (weight
+  // 1/chance): unbiased for any mesh, and where the prediction is right (every generated baffle)
+  // it saves those rays at no cost in variance.
   const EntranceCap cap = find_entrance_cap(scene);
+  const SkyPredictor sky = SkyPredictor::scan(scene, cap);
+  const DirectionFans fans(directions);
   if (binned) {
     bins.emplace(directions, bin_theta, bin_psi);
     escape.emplace(cap);
@@ -155,7 +250,7 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
   // is smooth and needs far fewer samples than the scattered part for the same error.
   const std::uint64_t direct_stride = n_paths >= kDirectStride * kDirectMinSamples ? kDirectStride : 1;
   if (receiver.kind() == Receiver::Kind::exit) {
-    exit_direct.emplace(scene, receiver.aperture_radius_m(), cap);
+    exit_direct.emplace(scene, receiver.aperture_radius_m(), sky);
     for (const Eigen::Vector3d& s : towards) exit_directions.push_back(exit_direct->prepare(s));
   }
 
@@ -194,32 +289,39 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
       for (std::size_t j = 0; j < n_dirs; ++j) direct->trace(j, block, slot_tallies[j]);
     } else {
       // Each direction's direct part takes every direct_stride-th path (its own stratum of
-      // independent paths, so its tally's mean and error are those of that many samples).
+      // independent paths, so its tally's mean and error are those of that many samples). A
+      // sample that cannot score (no lens and no roulette ray) draws nothing and counts as an
+      // empty path.
+      std::vector<std::uint64_t> empty(n_dirs, 0);
       for (std::uint64_t path = first; path < last; ++path) {
         Rng rng(options.seed, kExitDirectStream, path);
         const double miss_weight = side_miss_weight(kSideShadowChance, rng);
-        for (std::size_t j = 0; j < n_dirs; ++j) {
-          if ((path + j) % direct_stride != 0) continue;
-          const double v = exit_direct->sample(exit_directions[j], miss_weight, rng);
+        for (std::size_t j = (direct_stride - path % direct_stride) % direct_stride; j < n_dirs; j += direct_stride) {
+          const double v = exit_directions[j].lens_chance > 0 || miss_weight > 0
+                               ? exit_direct->sample(exit_directions[j], miss_weight, rng) : 0.0;
+          if (v == 0) {
+            ++empty[j];
+            continue;
+          }
           slot_tallies[j].by_order[0] += v;
           slot_tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::direct)] += v;
           slot_tallies[j].add_path(PathScore{v, 0.0});
         }
       }
+      for (std::size_t j = 0; j < n_dirs; ++j) slot_tallies[j].add_empty_paths(empty[j]);
     }
     std::span<Tally> tallies = slot_tallies.subspan(n_dirs, n_dirs);
     {
-      std::vector<double> scores(n_dirs);
+      PathScores scores(n_dirs);
       for (std::uint64_t path = first; path < last; ++path) {
         Rng rng(options.seed, kAdjointStream, path);
         Rng side_rng(options.seed, kSideShadowStream, path);  // apart, so the paths are those of any cap
-        // The weight of the shadow ray from x towards s: 1 through the cap, else that of the
-        // vertex's one side-roulette draw (1/chance or 0: not traced).
+        // The weight of the shadow ray from x towards s: 1 when predicted to reach the sky, else
+        // that of the vertex's one roulette draw (1/chance or 0: not traced).
         double miss_weight = 0.0;
         auto shadow_weight = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& s) {
-          return side_roulette_weight(cap, x, s, miss_weight);
+          return sky.shadow_weight(x, s, miss_weight);
         };
-        std::fill(scores.begin(), scores.end(), 0.0);
         Start start = start_on_receiver(problem, rng);
         Ray ray = start.ray;
         double throughput = 1.0;
@@ -232,7 +334,7 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
           const Eigen::Vector3d d_out = -ray.direction;  // the light's direction into the lens
           std::array<double, LensScatter::kMaxTerms> per_term{};
           auto score_pupil = [&](std::size_t j, double v) {
-            scores[j] += v;
+            scores.add(j, v);
             tallies[j].by_order[1] += v;
             tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::optics_scatter)] += v;
             for (std::size_t i = 0; i < lens->term_count(); ++i) tallies[j].by_part[problem.lens_scatter_part(i)] += v * per_term[i];
@@ -256,7 +358,7 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
             const double w = shadow_weight(ray.origin_m, towards[j]);
             if (w == 0 || scene.occluded(Ray{ray.origin_m, towards[j]})) continue;
             const double v = start.weight * f * cos_in * w;
-            scores[j] += v;
+            scores.add(j, v);
             tallies[j].by_order[1] += v;
             tallies[j].by_mechanism[static_cast<std::size_t>(Mechanism::optics_scatter)] += v;
             for (std::size_t i = 0; i < lens->term_count(); ++i)
@@ -268,7 +370,7 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
           if (can_scatter && rng.uniform() < kPupilScatterChance) {
             const LensScatter::Incoming in = lens->sample_incoming(d_out, rng);
             if (!in.valid) {
-              for (std::size_t j = 0; j < n_dirs; ++j) tallies[j].add_path(PathScore{0.0, scores[j]});
+              scores.end_path(tallies);
               continue;
             }
             throughput *= in.weight / kPupilScatterChance;
@@ -306,7 +408,7 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
           const Frame frame = Frame::from_normal(n);
           const Eigen::Vector3d wo = frame.to_local(-ray.direction);  // physical light leaves towards the previous vertex
           auto score = [&](std::size_t j, double v) {
-            scores[j] += v;
+            scores.add(j, v);
             tallies[j].by_order[static_cast<std::size_t>(order)] += v;
             tallies[j].by_part[static_cast<std::size_t>(first_part)] += v;
             tallies[j].by_mechanism[mechanism] += v;
@@ -328,19 +430,25 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
           }
           if (!sample_escape && !model.is_specular()) {
             miss_weight = side_miss_weight(kSideShadowChance, side_rng);
-            for (std::size_t j = 0; j < n_dirs; ++j) {
-              // Binned: a direction uniform in the bin (its expectation is the bin's average, as
-              // for the escape samples); else the direction itself.
-              const Eigen::Vector3d sj = binned ? bins->sample(j, rng.uniform(), rng.uniform()) : towards[j];
+            auto visit = [&](std::size_t j, const Eigen::Vector3d& sj) {
               const double cos_s = sj.dot(n);
-              if (cos_s <= 0) continue;
+              if (cos_s <= 0) return;
               const double w = shadow_weight(p, sj);  // the cheapest test that ends most directions
-              if (w == 0) continue;
+              if (w == 0) return;
               const double f = model.eval(frame.to_local(sj), wo);
-              if (f <= 0) continue;
+              if (f <= 0) return;
               Ray shadow{scene.leave_surface(p, n, sj), sj};
-              if (scene.occluded(shadow)) continue;
+              if (scene.occluded(shadow)) return;
               score(j, start.weight * throughput * f * cos_s * w);
+            };
+            if (binned) {
+              // A direction uniform in each bin (its expectation is the bin's average, as for the
+              // escape samples).
+              for (std::size_t j = 0; j < n_dirs; ++j) visit(j, bins->sample(j, rng.uniform(), rng.uniform()));
+            } else {
+              // Only the directions through the cap, unless this vertex's roulette traces the rays
+              // predicted blocked (then every direction).
+              fans.for_each(p, cap, miss_weight > 0, [&](std::size_t j) { visit(j, towards[j]); });
             }
           }
           const ScatterSample s = model.sample(wo, rng);
@@ -353,8 +461,9 @@ PstCurve estimate(const PstProblem& problem, std::span<const SourceDirection> di
           const Eigen::Vector3d d = frame.to_world(s.wo).normalized();
           ray = Ray{scene.leave_surface(p, n, d), d};
         }
-        for (std::size_t j = 0; j < n_dirs; ++j) tallies[j].add_path(PathScore{0.0, scores[j]});
+        scores.end_path(tallies);
       }
+      scores.end_block(tallies, last - first);
     }
   };
   auto finish = [&](std::span<const Tally> t) {

@@ -35,19 +35,6 @@ struct EntranceCap {
 
 EntranceCap find_entrance_cap(const Scene& scene);
 
-// Shadow rays that miss the cap can reach the sky only through a side opening, so they are
-// traced by a roulette: one draw per vertex (or per direct sample) decides for all of that
-// vertex's such rays, weight 1/chance with probability `chance`, else 0 (not traced). Unbiased for
-// any mesh, direction by direction; one draw instead of one per direction.
-inline double side_miss_weight(double chance, Rng& rng) { return rng.uniform() < chance ? 1.0 / chance : 0.0; }
-
-// The weight of the shadow ray from x along s: 1 when it crosses the cap, else the vertex's
-// side_miss_weight().
-inline double side_roulette_weight(const EntranceCap& cap, const Eigen::Vector3d& x_m, const Eigen::Vector3d& s,
-                                   double miss_weight) {
-  return cap.crossed_by(x_m, s) ? 1.0 : miss_weight;
-}
-
 class EscapeSampler {
  public:
   explicit EscapeSampler(const EntranceCap& cap, double hemisphere_chance = 0.05);

@@ -18,9 +18,9 @@ double disk_overlap_area_m2(double r1, double r2, double d) {
   return r1 * r1 * a1 + r2 * r2 * a2 - 0.5 * std::sqrt(std::max(0.0, k));
 }
 
-ExitDirect::ExitDirect(const Scene& scene, double exit_radius_m, const EntranceCap& cap, double whole_disk_chance)
-    : scene_(scene), exit_radius_m_(exit_radius_m), cap_(cap), whole_disk_chance_(whole_disk_chance) {
-  STRAY_CHECK(exit_radius_m > 0 && cap.radius_m > 0 && whole_disk_chance > 0 && whole_disk_chance <= 1);
+ExitDirect::ExitDirect(const Scene& scene, double exit_radius_m, const SkyPredictor& sky, double whole_disk_chance)
+    : scene_(scene), exit_radius_m_(exit_radius_m), sky_(sky), cap_(sky.cap()), whole_disk_chance_(whole_disk_chance) {
+  STRAY_CHECK(exit_radius_m > 0 && cap_.radius_m > 0 && whole_disk_chance > 0 && whole_disk_chance <= 1);
 }
 
 ExitDirect::Direction ExitDirect::prepare(const Eigen::Vector3d& s) const {
@@ -69,10 +69,10 @@ double ExitDirect::sample(const Direction& p, double miss_weight, Rng& rng) cons
     y = Eigen::Vector2d(r * std::cos(phi), r * std::sin(phi));
   }
   const double pdf = p.lens_chance * (in_lens(y) ? 1.0 / p.lens_area_m2 : 0.0) + (1.0 - p.lens_chance) / exit_area;
-  // A ray that misses the cap can only leave through a side opening: the side roulette's weight,
+  // A ray predicted blocked (it misses the cap or crosses an opaque ring): the roulette's weight,
   // as for the adjoint's shadow rays.
   const Eigen::Vector3d origin(y.x(), y.y(), 0.0);
-  const double side_weight = side_roulette_weight(cap_, origin, s, miss_weight);
+  const double side_weight = sky_.shadow_weight(origin, s, miss_weight);
   if (side_weight == 0 || scene_.occluded(Ray{origin, s})) return 0.0;
   return side_weight * s.z() / (exit_area * pdf);
 }

@@ -12,14 +12,15 @@
 #include <Eigen/Core>
 
 #include "core/random.h"
-#include "raytrace/escape_sampler.h"
+#include "raytrace/sky_predictor.h"
 #include "raytrace/scene.h"
 
 namespace stray::raytrace {
 
 class ExitDirect {
  public:
-  ExitDirect(const Scene& scene, double exit_radius_m, const EntranceCap& cap, double whole_disk_chance = 0.05);
+  // sky: the cap (whose projection makes the lens) and the shadow-ray predictor.
+  ExitDirect(const Scene& scene, double exit_radius_m, const SkyPredictor& sky, double whole_disk_chance = 0.05);
 
   // What does not depend on the sample, for one direction s: the lens and its bounding box.
   struct Direction {
@@ -30,13 +31,14 @@ class ExitDirect {
     double lens_area_m2 = 0, lens_chance = 0;
   };
   Direction prepare(const Eigen::Vector3d& towards_source) const;
-  // One sample of cos θ·V(y, s)/(πR_e²·p(y)); miss_weight: the weight of a ray that misses the
-  // cap, from the sample's one side-roulette draw (raytrace/escape_sampler.h: 1/chance or 0).
+  // One sample of cos θ·V(y, s)/(πR_e²·p(y)); miss_weight: the weight of a ray predicted blocked,
+  // from the sample's one roulette draw (raytrace/sky_predictor.h: 1/chance or 0).
   double sample(const Direction& d, double miss_weight, Rng& rng) const;
 
  private:
   const Scene& scene_;
   double exit_radius_m_;
+  const SkyPredictor& sky_;
   EntranceCap cap_;
   double whole_disk_chance_;
 };

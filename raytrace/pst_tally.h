@@ -55,6 +55,8 @@ struct Tally {
   EnergyLedger energy;
 
   void add_path(const PathScore& s);
+  // n paths that scored nothing (the same sums as n add_path calls with zero scores).
+  void add_empty_paths(std::uint64_t n) { paths += n; }
   void merge(const Tally& o);
   // An empty tally of the same shape (orders, parts).
   Tally zeroed() const { return Tally(static_cast<int>(by_order.size()) - 1, by_part.size()); }
