@@ -15,6 +15,7 @@
 #include "raytrace/simple_scatter.h"
 #include "raytrace/block_runner.h"
 #include "raytrace/direction_bins.h"
+#include "raytrace/direction_fans.h"
 #include "raytrace/escape_sampler.h"
 #include "raytrace/exit_direct.h"
 #include "raytrace/forward_estimator.h"
@@ -106,61 +107,6 @@ class PathScores {
   std::vector<std::uint8_t> scored_;
   std::vector<std::size_t> touched_;
   std::vector<std::uint64_t> paths_scored_;
-};
-
-// The plain adjoint's directions as fans of equal azimuth ψ, each sorted by θ: from a vertex,
-// the directions whose rays cross the entrance cap are one run of a fan's θ (the cap is a disk),
-// found by solving |x_xy + dz·tan θ·(cos ψ, sin ψ)| = R_c, so a vertex visits those only.
-class DirectionFans {
- public:
-  explicit DirectionFans(std::span<const SourceDirection> directions) {
-    std::vector<std::size_t> order(directions.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      if (directions[a].psi_rad != directions[b].psi_rad) return directions[a].psi_rad < directions[b].psi_rad;
-      return directions[a].theta_rad < directions[b].theta_rad;
-    });
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const SourceDirection& d = directions[order[k]];
-      if (fans_.empty() || d.psi_rad != fans_.back().psi_rad) fans_.push_back({d.psi_rad, {std::cos(d.psi_rad), std::sin(d.psi_rad)}, {}, {}});
-      fans_.back().index.push_back(order[k]);
-      fans_.back().theta.push_back(d.theta_rad);
-    }
-  }
-  // Calls f(j) for every direction j whose ray from x may cross the cap (a superset: the caller
-  // tests each exactly), or for every direction when `all`.
-  template <class F>
-  void for_each(const Eigen::Vector3d& x, const EntranceCap& cap, bool all, F&& f) const {
-    for (const Fan& fan : fans_) {
-      std::size_t lo = 0, hi = fan.index.size();
-      if (!all) {
-        // (dz·τ)² + 2·dz·τ·(x_xy·a) + |x_xy|² − R² ≤ 0 for τ = tan θ ≥ 0.
-        const double dz = cap.z_m - x.z();
-        if (!(dz > 0)) continue;
-        const double b = x.x() * fan.axis.x() + x.y() * fan.axis.y();
-        const double c = x.x() * x.x() + x.y() * x.y() - cap.radius_m * cap.radius_m;
-        const double disc = b * b - c;  // of (dz·τ)² + 2b·(dz·τ) + c
-        if (disc < 0) continue;
-        const double u_hi = -b + std::sqrt(disc);
-        if (u_hi < 0) continue;
-        const double u_lo = std::max(0.0, -b - std::sqrt(disc));
-        constexpr double kMargin = 1e-9;  // rad: the exact test decides at the ends
-        const double t_lo = std::atan(u_lo / dz) - kMargin, t_hi = std::atan(u_hi / dz) + kMargin;
-        lo = static_cast<std::size_t>(std::lower_bound(fan.theta.begin(), fan.theta.end(), t_lo) - fan.theta.begin());
-        hi = static_cast<std::size_t>(std::upper_bound(fan.theta.begin(), fan.theta.end(), t_hi) - fan.theta.begin());
-      }
-      for (std::size_t k = lo; k < hi; ++k) f(fan.index[k]);
-    }
-  }
-
- private:
-  struct Fan {
-    double psi_rad;
-    Eigen::Vector2d axis;
-    std::vector<std::size_t> index;  // direction indices, by θ
-    std::vector<double> theta;
-  };
-  std::vector<Fan> fans_;
 };
 
 // The adjoint's scattered estimate `point` combined with the forward pass's direct part `d`.
