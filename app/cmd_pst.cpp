@@ -430,10 +430,11 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--method", o->method,
                   "forward (next-event estimation + MIS), forward-analog (scores only on crossing the receiver), "
-                  "adjoint (paths from the receiver, all angles at once; direct part: exit receiver from the exit side, focal from a forward order-0 pass), "
+                  "adjoint (paths from the receiver, all angles at once, the fast whole curve; direct part: exit receiver "
+                  "from the exit side, focal from a forward order-0 pass), "
                   "adjoint-binned (the adjoint with escape directions sampled through the entrance opening and scored "
-                  "into bins about each angle: the PST averaged over each bin, fastest for whole curves; exit: direct "
-                  "part from the exit side); --scenario: default pst.method")
+                  "into bins about each angle: the PST averaged over each bin; direct part as adjoint); "
+                  "--scenario: default pst.method")
       ->check(CLI::IsMember({"forward", "forward-analog", "adjoint", "adjoint-binned"}))
       ->capture_default_str();
   cmd->add_option("--bin-deg", o->bin_deg,
