@@ -23,12 +23,17 @@
 //  - peak_rss_mb: the peak resident memory of the bench process (getrusage);
 //  - goals: issue 16's aims against the figures above (the adjoint's whole-curve FOM over forward
 //    NEE at 30°, 45° and 60°, ≥ 10; the full curve, ≤ 15 s; peak memory, ≤ 200 MB).
+#include <fcntl.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <memory>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 #include <oneapi/tbb/task_arena.h>
@@ -37,6 +42,7 @@
 #include "core/log.h"
 #include "core/units.h"
 #include "geometry/baffle_builder.h"
+#include "geometry/mesh_io.h"
 #include "raytrace/adjoint_estimator.h"
 #include "raytrace/material_map.h"
 #include "raytrace/pst_problem.h"
@@ -56,6 +62,7 @@ struct BenchOptions {
   double scale = 1.0;  // multiplies every ray/path count
   double target_rel_err = 0.05;
   double pst_floor = 1e-9;
+  std::uint64_t memory_paths = 0;  // > 0: the peak RSS of a child adjoint run of this many paths
 };
 
 std::vector<raytrace::Ray> engine_like_rays(const raytrace::Scene& scene, double exit_radius_m, std::size_t n,
@@ -194,6 +201,42 @@ nlohmann::json surface_scatter_bench(const geometry::BaffleDesign& design, std::
   j["model"] = model;
   j["slowdown_percent"] = 100 * (1 / j["ratio"].get<double>() - 1);
   return j;
+}
+
+// The peak resident memory of a whole-curve adjoint run of `paths` paths × 181 angles on the
+// default baffle, in a child process (`/proc/self/exe pst ...`, its output discarded) so that
+// nothing the bench itself holds counts: getrusage(RUSAGE_CHILDREN) after it ends.
+nlohmann::json memory_run(const geometry::BaffleDesign& design, std::uint64_t paths, const GlobalOptions& global) {
+  const std::filesystem::path mesh =
+      std::filesystem::temp_directory_path() / fmt::format("stray_bench_{}.obj", static_cast<long>(getpid()));
+  geometry::export_mesh(design.mesh, mesh.string(), geometry::LengthUnit::mm);
+  std::vector<std::string> args = {"stray", "--seed", std::to_string(global.seed), "--threads",
+                                    std::to_string(tbb::this_task_arena::max_concurrency()), "--quiet", "pst",
+                                    "--baffle", mesh.string(), "--units", "mm", "--material", "*=lambertian:0.04",
+                                    "--angles", "0:90:0.5", "--method", "adjoint", "--rays", std::to_string(paths),
+                                    "--json"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const auto t0 = Clock::now();
+  const pid_t child = fork();
+  if (child == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    if (null >= 0) dup2(null, STDOUT_FILENO);
+    execv("/proc/self/exe", argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  const bool waited = child > 0 && waitpid(child, &status, 0) == child;
+  const double seconds = seconds_since(t0);
+  std::error_code ignored;
+  std::filesystem::remove(mesh, ignored);
+  if (!waited || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(fmt::format("stray bench --memory-paths: the child run `stray pst` failed (status {})", status));
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  return {{"paths", paths}, {"angles", 181}, {"method", "adjoint"}, {"seconds", seconds},
+          {"peak_rss_mb", static_cast<double>(usage.ru_maxrss) / 1024.0}};
 }
 
 void run_bench(const BenchOptions& o, const GlobalOptions& global) {
@@ -352,6 +395,10 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
   j["surface_scatter"] = surface_scatter_bench(design, count(100'000), global.seed);
   log_info("bench: forward focal paths/s, ideal lens without and with its lumped lens scatter");
   j["lens_scatter"] = lens_scatter_bench(scene, design.spec.exit_radius_m, count(400'000), global.seed);
+  if (o.memory_paths > 0) {
+    log_info("bench: peak memory of a {}-path, 181-angle adjoint run (child process)", o.memory_paths);
+    j["memory_run"] = memory_run(design, o.memory_paths, global);
+  }
   j["seconds"] = seconds_since(bench_start);
   // Peak resident memory of this process (getrusage, kB on Linux), and issue 16's goals.
   rusage usage{};
@@ -366,6 +413,10 @@ void run_bench(const BenchOptions& o, const GlobalOptions& global) {
         {"fom_adjoint_over_forward_30_60", {{"measured", worst_ratio}, {"goal_at_least", 10.0}, {"met", worst_ratio >= 10.0}}},
         {"full_curve_seconds", {{"measured", curve_s}, {"goal_at_most", 15.0}, {"met", curve_s <= 15.0}}},
         {"peak_rss_mb", {{"measured", rss}, {"goal_at_most", 200.0}, {"met", rss <= 200.0}}}};
+    if (j.contains("memory_run")) {
+      const double m = j["memory_run"]["peak_rss_mb"].get<double>();
+      j["goals"]["memory_run_peak_rss_mb"] = {{"measured", m}, {"goal_at_most", 200.0}, {"met", m <= 200.0}};
+    }
   }
 
   if (o.json) {
@@ -434,6 +485,11 @@ void add_bench_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--pst-floor", o->pst_floor, "PST below which the full-curve target does not apply")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  cmd->add_option("--memory-paths", o->memory_paths,
+                  "Also run `stray pst --method adjoint --angles 0:90:0.5 --rays N` on the default baffle in a child "
+                  "process and report its peak resident memory (memory_run, goal <= 200 MB); 1e8 takes about 4 min on "
+                  "2 cores (default 0: not run)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{10'000'000'000}));
   cmd->callback([o, &global] { run_bench(*o, global); });
 }
 
