@@ -265,7 +265,31 @@ std::vector<std::string> export_extensions() {
   return out;
 }
 
-void export_mesh(const Mesh& mesh, const std::string& path, LengthUnit unit) {
+namespace {
+
+aiVector3D to_ai(const Eigen::Vector3d& p) {
+  return aiVector3D(static_cast<ai_real>(p.x()), static_cast<ai_real>(p.y()), static_cast<ai_real>(p.z()));
+}
+
+// One material per mesh, named; with a colour (linear RGBA; alpha < 1 is exported blended).
+aiMaterial* named_material(const std::string& name, const std::array<double, 4>* rgba) {
+  auto* material = new aiMaterial();
+  const aiString ai_name(name);
+  material->AddProperty(&ai_name, AI_MATKEY_NAME);
+  if (rgba) {
+    const aiColor4D colour(static_cast<float>((*rgba)[0]), static_cast<float>((*rgba)[1]), static_cast<float>((*rgba)[2]),
+                           1.0f);
+    material->AddProperty(&colour, 1, AI_MATKEY_COLOR_DIFFUSE);
+    const float opacity = static_cast<float>((*rgba)[3]);
+    material->AddProperty(&opacity, 1, AI_MATKEY_OPACITY);
+  }
+  return material;
+}
+
+// The mesh's parts (triangles) and the line sets (line primitives), one aiMesh, material and node
+// each, written by the exporter of `path`'s extension.
+void write_scene(const Mesh& mesh, const std::vector<std::array<double, 4>>* part_rgba, std::span<const LineSet> lines,
+                 const std::string& path, LengthUnit unit) {
   const std::string ext = lower_extension(path);
   const auto* format = std::find_if(std::begin(kExportFormats), std::end(kExportFormats),
                                     [&](const ExportFormat& f) { return ext == f.extension; });
@@ -278,7 +302,10 @@ void export_mesh(const Mesh& mesh, const std::string& path, LengthUnit unit) {
 
   const double scale = 1.0 / metres_per_unit(unit);
   auto scene = std::make_unique<aiScene>();
-  const auto n = static_cast<unsigned>(mesh.parts.size());
+  const auto n_parts = static_cast<unsigned>(mesh.parts.size());
+  unsigned n_lines = 0;
+  for (const LineSet& set : lines) n_lines += set.segments_m.empty() ? 0u : 1u;
+  const unsigned n = n_parts + n_lines;
   scene->mRootNode = new aiNode("stray_mesh");
   scene->mRootNode->mNumChildren = n;
   scene->mRootNode->mChildren = new aiNode*[n];
@@ -286,42 +313,72 @@ void export_mesh(const Mesh& mesh, const std::string& path, LengthUnit unit) {
   scene->mMeshes = new aiMesh*[n];
   scene->mNumMaterials = n;
   scene->mMaterials = new aiMaterial*[n];
-  for (unsigned i = 0; i < n; ++i) {
+  auto add_node = [&](unsigned i, const std::string& name) {
+    auto* node = new aiNode(name);
+    node->mParent = scene->mRootNode;
+    node->mNumMeshes = 1;
+    node->mMeshes = new unsigned[1]{i};
+    scene->mRootNode->mChildren[i] = node;
+  };
+  for (unsigned i = 0; i < n_parts; ++i) {
     const Part& part = mesh.parts[i];
-    auto* material = new aiMaterial();
-    const aiString name(part.name);
-    material->AddProperty(&name, AI_MATKEY_NAME);
-    scene->mMaterials[i] = material;
-
+    scene->mMaterials[i] = named_material(part.name, part_rgba ? &(*part_rgba)[i] : nullptr);
     auto* am = new aiMesh();
     scene->mMeshes[i] = am;
-    am->mName = name;
+    am->mName = aiString(part.name);
     am->mMaterialIndex = i;
     am->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
     am->mNumVertices = static_cast<unsigned>(part.vertices_m.size());
     am->mVertices = new aiVector3D[am->mNumVertices];
-    for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const Eigen::Vector3d p = part.vertices_m[v] * scale;
-      am->mVertices[v] = aiVector3D(static_cast<ai_real>(p.x()), static_cast<ai_real>(p.y()), static_cast<ai_real>(p.z()));
-    }
+    for (unsigned v = 0; v < am->mNumVertices; ++v) am->mVertices[v] = to_ai(part.vertices_m[v] * scale);
     am->mNumFaces = static_cast<unsigned>(part.triangles.size());
     am->mFaces = new aiFace[am->mNumFaces];
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       am->mFaces[f].mNumIndices = 3;
       am->mFaces[f].mIndices = new unsigned[3]{part.triangles[f][0], part.triangles[f][1], part.triangles[f][2]};
     }
-
-    auto* node = new aiNode(part.name);
-    node->mParent = scene->mRootNode;
-    node->mNumMeshes = 1;
-    node->mMeshes = new unsigned[1]{i};
-    scene->mRootNode->mChildren[i] = node;
+    add_node(i, part.name);
+  }
+  unsigned i = n_parts;
+  for (const LineSet& set : lines) {
+    if (set.segments_m.empty()) continue;
+    scene->mMaterials[i] = named_material(set.name, &set.rgba);
+    auto* am = new aiMesh();
+    scene->mMeshes[i] = am;
+    am->mName = aiString(set.name);
+    am->mMaterialIndex = i;
+    am->mPrimitiveTypes = aiPrimitiveType_LINE;
+    am->mNumVertices = static_cast<unsigned>(2 * set.segments_m.size());
+    am->mVertices = new aiVector3D[am->mNumVertices];
+    am->mNumFaces = static_cast<unsigned>(set.segments_m.size());
+    am->mFaces = new aiFace[am->mNumFaces];
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      am->mVertices[2 * f] = to_ai(set.segments_m[f].first * scale);
+      am->mVertices[2 * f + 1] = to_ai(set.segments_m[f].second * scale);
+      am->mFaces[f].mNumIndices = 2;
+      am->mFaces[f].mIndices = new unsigned[2]{2 * f, 2 * f + 1};
+    }
+    add_node(i, set.name);
+    ++i;
   }
 
   Assimp::Exporter exporter;
   if (exporter.Export(scene.get(), format->assimp_id, path) != AI_SUCCESS)
     throw_input_error("{}: cannot write mesh: {}", path, exporter.GetErrorString());
   if (ext == ".gltf") embed_gltf_buffer(path);
+}
+
+}  // namespace
+
+void export_mesh(const Mesh& mesh, const std::string& path, LengthUnit unit) { write_scene(mesh, nullptr, {}, path, unit); }
+
+void export_scene(const Mesh& mesh, const std::vector<std::array<double, 4>>& part_rgba, std::span<const LineSet> lines,
+                  const std::string& path, LengthUnit unit) {
+  const std::string ext = lower_extension(path);
+  if (ext != ".glb" && ext != ".gltf")
+    throw_input_error("{}: a scene with paths is written as glTF 2.0 (.glb or .gltf), not '{}'", path, ext);
+  STRAY_CHECK(part_rgba.size() == mesh.parts.size());
+  write_scene(mesh, &part_rgba, lines, path, unit);
 }
 
 }  // namespace stray::geometry

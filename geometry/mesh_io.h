@@ -17,8 +17,13 @@
 //   .stl  STL (ASCII)                  one unnamed solid: triangles, bbox kept, names lost
 //   .3mf  3MF                          keeps triangles and bbox (names: see mesh_io_test)
 // Every user-caused failure throws stray::InputError whose message starts with the file name.
+#include <array>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "geometry/mesh.h"
 
@@ -55,5 +60,18 @@ std::vector<std::string> export_extensions();
 // naming the file for an unknown extension, an empty mesh or a failed write. `path` is written
 // directly: callers wrap this in core/output_file.h commit_file_atomically for the final output.
 void export_mesh(const Mesh& mesh, const std::string& path, LengthUnit unit = LengthUnit::mm);
+
+// Line segments of one colour (linear RGBA, 0…1), exported as one line-primitive mesh.
+struct LineSet {
+  std::string name;
+  std::array<double, 4> rgba{1.0, 1.0, 1.0, 1.0};
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> segments_m;
+};
+
+// A glTF 2.0 scene (`path` .glb or .gltf, else InputError): the mesh's parts, part i with colour
+// part_rgba[i] (alpha < 1: blended, semi-transparent), then one line mesh per non-empty LineSet,
+// each under a node of its name, in `unit`. Written directly, as export_mesh.
+void export_scene(const Mesh& mesh, const std::vector<std::array<double, 4>>& part_rgba, std::span<const LineSet> lines,
+                  const std::string& path, LengthUnit unit = LengthUnit::mm);
 
 }  // namespace stray::geometry

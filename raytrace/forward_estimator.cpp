@@ -34,9 +34,12 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
   const Receiver& receiver = c.problem.receiver;
   const LensScatter* lens = receiver.lens_scatter();  // the ideal lens's lumped scatter, if any
   PathScore score;
-  auto add = [&](double value, int order, std::size_t part, const Eigen::Vector3d& direction, Mechanism mechanism) {
+  // end: where the scored light reaches the aperture plane (for PathContext::recorder).
+  auto add = [&](double value, int order, std::size_t part, const Eigen::Vector3d& direction, Mechanism mechanism,
+                 const Eigen::Vector3d& end) {
     const double v = value * c.score_scale;
     if (c.hook) (*c.hook)(receiver.landing_point_m(direction), v, order);
+    if (c.recorder) c.recorder->score(end, v, order);
     if (order == 0) {
       score.direct += v;
     } else {
@@ -46,15 +49,15 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     tally.by_order[static_cast<std::size_t>(order)] += v;
     tally.by_mechanism[static_cast<std::size_t>(mechanism)] += v;
   };
-  auto add_specular = [&](double value, int order, int part, const Eigen::Vector3d& direction) {
+  auto add_specular = [&](double value, int order, int part, const Eigen::Vector3d& direction, const Eigen::Vector3d& end) {
     add(value, order, static_cast<std::size_t>(std::max(part, 0)), direction,
-        order == 0 ? Mechanism::direct : Mechanism::baffle);
+        order == 0 ? Mechanism::direct : Mechanism::baffle, end);
   };
   // Light of direction d_in crossing the pupil with weight w (already weighted against the other
   // technique that reaches the pupil) scattered by the lumped lens scatter onto the mask: next-event
   // estimation (a uniform mask point: every direction to it lands there) and BSDF sampling, by the
   // balance heuristic; each term's share goes to its own part. No ray: the ideal lens is behind.
-  auto score_pupil = [&](double w, int order, const Eigen::Vector3d& d_in) {
+  auto score_pupil = [&](double w, int order, const Eigen::Vector3d& d_in, const Eigen::Vector3d& pupil_point) {
     const double fl = receiver.focal_length_m(), area = receiver.mask().area_m2();
     const LensScatter::Incident in = lens->incident(d_in);
     if (!(in.tis > 0)) return;
@@ -62,7 +65,8 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     std::array<double, LensScatter::kMaxTerms> per_term{};
     auto split = [&](double value, double total, const Eigen::Vector3d& d) {
       for (std::size_t i = 0; i < lens->term_count(); ++i)
-        if (per_term[i] > 0) add(value * per_term[i] / total, order, c.problem.lens_scatter_part(i), d, Mechanism::optics_scatter);
+        if (per_term[i] > 0)
+          add(value * per_term[i] / total, order, c.problem.lens_scatter_part(i), d, Mechanism::optics_scatter, pupil_point);
     };
     // BSDF sampling only where the lobe's core can fall on the mask: the specular direction within
     // kBsdfReach (in direction cosines) of the mask's bounding box. A rule on d_in alone, so the
@@ -101,24 +105,26 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     const Hit hit = scene.intersect(ray);
     const Receiver::Crossing crossing = receiver.cross(ray.origin_m, ray.direction, hit.distance_m);
     if (crossing.through_aperture) {
+      // Where the ray crosses the aperture plane z = 0 (it goes down there).
+      const Eigen::Vector3d at = ray.origin_m - ray.origin_m.z() / ray.direction.z() * ray.direction;
       tally.energy.received += throughput;
       const double transmitted = lens ? throughput * lens->specular_transmittance(ray.direction) : throughput;
       if (crossing.detected) {
         if (counts_on_crossing || !c.nee) {
-          add_specular(transmitted, order, last_part, ray.direction);
+          add_specular(transmitted, order, last_part, ray.direction, at);
         } else if (c.mis) {
           // Balance heuristic against next-event estimation of the same direction.
           const double p_nee = receiver.connection_pdf(prev_vertex, ray.direction);
-          add_specular(transmitted * prev_pdf / (prev_pdf + p_nee), order, last_part, ray.direction);
+          add_specular(transmitted * prev_pdf / (prev_pdf + p_nee), order, last_part, ray.direction, at);
         }
       }
       if (lens && order < c.options.max_order) {
         // The lumped lens scatter; against next-event estimation onto the pupil disk.
         if (counts_on_crossing || !c.nee)
-          score_pupil(throughput, order + 1, ray.direction);
+          score_pupil(throughput, order + 1, ray.direction, at);
         else if (c.mis)
           score_pupil(throughput * prev_pdf / (prev_pdf + receiver.disk_connection_pdf(prev_vertex, ray.direction)),
-                      order + 1, ray.direction);
+                      order + 1, ray.direction, at);
       }
       break;
     }
@@ -141,6 +147,7 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     const Eigen::Vector3d n = hit.normal.dot(ray.direction) < 0 ? hit.normal : Eigen::Vector3d(-hit.normal);
     const Frame frame = Frame::from_normal(n);
     const Eigen::Vector3d wi = frame.to_local(-ray.direction);
+    if (c.recorder) c.recorder->vertex(p, hit.part);
 
     // A next-event connection from this vertex: the light it carries, f·cos·G, weighted against
     // BSDF sampling of the same direction (with MIS: p_nee/(p_nee + p_bsdf), p_nee = 1/G; bounded
@@ -163,13 +170,14 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
       const Receiver::Connection link = receiver.sample_connection(p, rng);
       if (const std::optional<double> v = connect(link)) {
         const double t = lens ? lens->specular_transmittance(link.direction) : 1.0;
-        add_specular(*v * t, order, hit.part, link.direction);
+        add_specular(*v * t, order, hit.part, link.direction, p + link.distance_m * link.direction);
       }
     }
     // ... and onto the pupil of the lumped lens scatter (a uniform point of the aperture disk).
     if (lens && c.nee && !model.is_specular() && order < c.options.max_order) {
       const Receiver::Connection link = receiver.sample_disk_connection(p, rng);
-      if (const std::optional<double> v = connect(link)) score_pupil(*v, order + 1, link.direction);
+      if (const std::optional<double> v = connect(link))
+        score_pupil(*v, order + 1, link.direction, p + link.distance_m * link.direction);
     }
 
     // Continue by sampling the scatter model.

@@ -5,6 +5,7 @@
 #include "raytrace/forward_estimator.h"
 #include "raytrace/pst_problem.h"
 #include "raytrace/surface_scatter.h"
+#include "raytrace/top_paths.h"
 
 namespace stray::raytrace {
 
@@ -15,6 +16,7 @@ struct PathContext {
   bool mis;
   double score_scale;  // disk area / averaging area
   const ForwardScoreHook* hook = nullptr;  // optional: told of every score with its landing point
+  PathRecorder* recorder = nullptr;        // optional (ideal receivers): records each score's path
 };
 
 // Trace one path starting with `ray` (sampled on its source disk) and fold its scores into the

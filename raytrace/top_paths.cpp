@@ -1,0 +1,131 @@
+#include "raytrace/top_paths.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "raytrace/block_runner.h"
+#include "raytrace/forward_path.h"
+
+namespace stray::raytrace {
+
+void PathRecorder::start(std::uint64_t path, const Eigen::Vector3d& source_point_m) {
+  path_ = path;
+  branch_ = 0;
+  prefix_.clear();
+  prefix_.push_back({source_point_m, -1});
+}
+
+void PathRecorder::score(const Eigen::Vector3d& end_m, double value, int order) {
+  // The prefix holds the source point and the vertices so far; a score of the lumped lens
+  // scatter counts its pupil event in `order`, so the prefix is taken whole.
+  const std::size_t n = std::min(prefix_.size(), static_cast<std::size_t>(order) + 1);
+  if (value > 0) on_score(std::span<const PathVertex>(prefix_).first(n), end_m, value, order);
+  ++branch_;
+}
+
+double TopPaths::top_share() const {
+  if (!(pst > 0)) return 0.0;
+  double sum = 0;
+  for (const RecordedPath& p : paths) sum += p.pst;
+  return sum / pst;
+}
+
+namespace {
+
+// The strict order of the kept paths: larger score first, then lower path index, then branch.
+bool better(double a_value, std::uint64_t a_path, int a_branch, const RecordedPath& b) {
+  if (a_value != b.pst) return a_value > b.pst;
+  if (a_path != b.path) return a_path < b.path;
+  return a_branch < b.branch;
+}
+bool better(const RecordedPath& a, const RecordedPath& b) { return better(a.pst, a.path, a.branch, b); }
+
+// The K best of what it is offered (pst holds the raw score until the end), as a heap whose
+// front is the worst kept.
+class Keeper : public PathRecorder {
+ public:
+  explicit Keeper(std::size_t k) : k_(k) {}
+  void offer(RecordedPath&& p) {
+    if (heap_.size() == k_ && !better(p, heap_.front())) return;
+    if (heap_.size() == k_) {
+      std::pop_heap(heap_.begin(), heap_.end(), cmp);
+      heap_.pop_back();
+    }
+    heap_.push_back(std::move(p));
+    std::push_heap(heap_.begin(), heap_.end(), cmp);
+  }
+  void merge_into(Keeper& other) {
+    for (RecordedPath& p : heap_) other.offer(std::move(p));
+    heap_.clear();
+  }
+  std::vector<RecordedPath> sorted() {
+    std::vector<RecordedPath> out = std::move(heap_);
+    std::sort(out.begin(), out.end(), [](const RecordedPath& a, const RecordedPath& b) { return better(a, b); });
+    return out;
+  }
+
+ protected:
+  void on_score(std::span<const PathVertex> prefix, const Eigen::Vector3d& end_m, double value, int order) override {
+    if (heap_.size() == k_ && !better(value, path_, branch_, heap_.front())) return;  // before any copy
+    RecordedPath p;
+    p.path = path_;
+    p.branch = branch_;
+    p.order = order;
+    p.pst = value;
+    p.vertices.assign(prefix.begin(), prefix.end());
+    p.vertices.push_back({end_m, -1});
+    offer(std::move(p));
+  }
+
+ private:
+  // Heap order: the worst kept at the front.
+  static bool cmp(const RecordedPath& a, const RecordedPath& b) { return better(a, b); }
+  std::size_t k_;
+  std::vector<RecordedPath> heap_;
+};
+
+}  // namespace
+
+TopPaths trace_top_paths(const PstProblem& problem, const SourceDirection& direction, const PstOptions& options,
+                         std::size_t k) {
+  STRAY_CHECK(problem.scene != nullptr && k >= 1);
+  if (problem.receiver.traced())
+    throw_input_error("stray paths: recording paths through a traced lens is not supported; use the exit receiver or "
+                      "the ideal lens");
+  const CollimatedSource source(direction, problem.scene->vertices_m(), problem.receiver.aperture_radius_m());
+  const double scale = source.disk_area_m2() / problem.receiver.averaging_area_m2();
+  Keeper best(k);
+  std::mutex best_mutex;
+  std::vector<Tally> totals(1, Tally(options.max_order, problem.tally_part_count()));
+  BlockRun run;
+  run.n_blocks = (options.paths_per_angle + kPathsPerBlock - 1) / kPathsPerBlock;
+  run.progress = options.progress;
+  run.trace = [&](std::uint64_t block, std::size_t, std::span<Tally> tally) {
+    Keeper local(k);
+    // As ForwardBlocks traces angle 0 of a one-direction curve: the same paths and scores.
+    PathContext context{problem, options, true, options.multiple_importance, scale};
+    context.recorder = &local;
+    const std::uint64_t first = block * kPathsPerBlock, last = std::min(options.paths_per_angle, first + kPathsPerBlock);
+    for (std::uint64_t path = first; path < last; ++path) {
+      Rng rng(options.seed, 0, path);
+      const Ray start = source.sample(rng);
+      local.start(path, start.origin_m);
+      trace_path(context, start, rng, tally[0]);
+    }
+    const std::lock_guard<std::mutex> lock(best_mutex);
+    local.merge_into(best);
+  };
+  const std::uint64_t blocks = run_blocks(run, totals);
+  TopPaths out;
+  out.paths_traced = std::min(options.paths_per_angle, blocks * kPathsPerBlock);
+  const Estimate e = estimate_from_sums(totals[0].sum, totals[0].sum_sq, totals[0].paths);
+  out.pst = e.mean;
+  out.pst_err = e.std_error;
+  out.paths = best.sorted();
+  for (RecordedPath& p : out.paths) p.pst /= static_cast<double>(out.paths_traced);
+  return out;
+}
+
+}  // namespace stray::raytrace
