@@ -157,6 +157,17 @@ ChainResult run_chain(const RunSetup& s, const std::function<void(int, int, cons
   std::tie(r.pst_focal_at_exclusion, r.pst_focal_at_exclusion_err) =
       pst_at(r.focal_table, s.exclusion_angle_deg, s.azimuths_deg.front());
   lap("pst");
+  {
+    raytrace::PstOptions options = s.pst_options;
+    options.paths_per_angle = std::min(options.paths_per_angle, kPathsRays);
+    options.target_rel_err = 0;
+    const raytrace::PstProblem problem = pst_problem(scene, s.rules, s.exit_receiver);
+    const raytrace::SourceDirection at{deg_to_rad(s.exclusion_angle_deg), deg_to_rad(s.azimuths_deg.front())};
+    r.paths_at_exclusion = with_progress("paths at the exclusion angle", options, [&](const raytrace::PstOptions& o) {
+      return raytrace::trace_top_paths(problem, at, o, kPathsTop);
+    });
+  }
+  lap("paths");
 
   stage(3, kStages, fmt::format("albedo: {} altitude(s) x {} elevation(s), grid {}", s.altitudes_km.size(),
                                 s.elevations_deg.size(), s.grid.source()));

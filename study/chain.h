@@ -13,6 +13,7 @@
 #include "albedo/pst_table.h"
 #include "raytrace/pst_problem.h"
 #include "raytrace/scene.h"
+#include "raytrace/top_paths.h"
 #include "study/focal_budget.h"
 #include "study/run_setup.h"
 
@@ -69,10 +70,16 @@ struct ChainResult {
   bool detected_everywhere = false;
   double min_margin = 0;
   std::string min_margin_where;
+  // The forward paths carrying the most light to the exit at the exclusion angle (`stray paths`,
+  // raytrace/top_paths.h): kPathsTop of them, from the PST's path count (at most kPathsRays).
+  raytrace::TopPaths paths_at_exclusion;
   FocalBreakdown worst_focal;    // the worst albedo case's focal stray light by mechanism
   CleanlinessLimit cleanliness;  // the particle level at which the design star is first missed
   std::vector<StageTime> timings;
 };
+
+inline constexpr std::size_t kPathsTop = 30;
+inline constexpr std::uint64_t kPathsRays = 200'000;
 
 // `stage(i, n, name)` is called as each stage starts (progress lines).
 ChainResult run_chain(const RunSetup& setup, const std::function<void(int, int, const std::string&)>& stage);

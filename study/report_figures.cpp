@@ -9,6 +9,7 @@
 #include "plot/figure.h"
 #include "plot/presets.h"
 #include "study/lens_summary.h"
+#include "study/paths_output.h"
 #include "study/pst_output.h"
 
 namespace stray::study {
@@ -149,6 +150,15 @@ RunFigure margin_plot(const RunSetup& s, const ChainResult& r) {
 std::vector<RunFigure> run_figures(const RunSetup& s, const ChainResult& r) {
   std::vector<RunFigure> out;
   out.push_back(pst_plot(s, r));
+  const raytrace::TopPaths& top = r.paths_at_exclusion;
+  out.push_back({"paths.png",
+                 fmt::format("Where the exit's stray light at the exclusion angle θ = {:g}° comes from: the {} forward paths "
+                             "carrying the most light ({:.1f} % of the forward PST {:.3g} from {} paths), meridional view",
+                             s.exclusion_angle_deg, top.paths.size(), 100 * top.top_share(), top.pst, top.paths_traced),
+                 paths_figure(s.mesh, top,
+                              {deg_to_rad(s.exclusion_angle_deg), deg_to_rad(s.azimuths_deg.front())},
+                              s.exit_receiver.aperture_radius_m())
+                     .render()});
   out.push_back(spectrum_plot(s, r));
   out.push_back(exit_plot(s, r, true));
   out.push_back(exit_plot(s, r, false));

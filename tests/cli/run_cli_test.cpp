@@ -106,7 +106,7 @@ class QuickRun : public ::testing::Test {
 TEST_F(QuickRun, WritesTheReportAndFiles) {
   ASSERT_EQ(r1_.code, 0) << r1_.err;
   for (const char* f : {"report.md", "report.html", "summary.json", "pst_exit.csv", "pst_focal.csv", "albedo_cases.csv",
-                        "detection.csv", "orbit.csv", "pst.png"})
+                        "detection.csv", "orbit.csv", "pst.png", "paths.png"})
     EXPECT_TRUE(fs::exists(dir1_ / f)) << f;
   EXPECT_FALSE(fs::exists(dir1_.string() + ".tmp"));
   const std::string html = read(dir1_ / "report.html");
@@ -119,6 +119,13 @@ TEST_F(QuickRun, WritesTheReportAndFiles) {
   EXPECT_TRUE(j["quick"].get<bool>());
   EXPECT_TRUE(j["scenario"].contains("pst.rays"));
   EXPECT_NE(r1_.err.find("[5/5]"), std::string::npos);  // a progress line per stage
+  // The paths at the exclusion angle (`stray paths`): kept, and their share of the forward PST.
+  const auto& paths = j["headline"]["paths_at_exclusion"];
+  EXPECT_EQ(paths["top"].get<int>(), 30);
+  EXPECT_GT(paths["forward_pst"].get<double>(), 0.0);
+  EXPECT_GT(paths["top_share"].get<double>(), 0.0);
+  EXPECT_LE(paths["top_share"].get<double>(), 1.0 + 1e-12);
+  EXPECT_NE(html.find("Where the exit's stray light at the exclusion angle"), std::string::npos);
 }
 
 TEST_F(QuickRun, HeadlineNumbersEqualTheCsvs) {
