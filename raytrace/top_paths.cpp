@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/work_share.h"
 #include "raytrace/block_runner.h"
 #include "raytrace/forward_path.h"
 
@@ -118,6 +119,49 @@ TopPaths trace_top_paths(const PstProblem& problem, const SourceDirection& direc
     local.merge_into(best);
   };
   const std::uint64_t blocks = run_blocks(run, totals);
+  const WorkShare& share = work_share();
+  if (share.distributed()) {
+    // Under MPI each rank kept the best of its own blocks: every rank writes its K into its own
+    // rows of one table, the element-wise sum over ranks (each element non-zero on one rank only,
+    // so exact) gives every rank all of them, and each keeps the K best of those, the same set as
+    // one process.
+    const std::size_t max_vertices = static_cast<std::size_t>(options.max_order) + 2;
+    const std::size_t stride = 6 + 4 * max_vertices;  // present, path, branch, order, pst, vertices; x y z part each
+    std::vector<double> table(static_cast<std::size_t>(share.ranks) * k * stride, 0.0);
+    const std::vector<RecordedPath> mine = best.sorted();
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      const RecordedPath& p = mine[i];
+      STRAY_CHECK(p.vertices.size() <= max_vertices);
+      double* row = &table[(static_cast<std::size_t>(share.rank) * k + i) * stride];
+      row[0] = 1.0;
+      row[1] = static_cast<double>(p.path);
+      row[2] = p.branch;
+      row[3] = p.order;
+      row[4] = p.pst;
+      row[5] = static_cast<double>(p.vertices.size());
+      for (std::size_t v = 0; v < p.vertices.size(); ++v) {
+        row[6 + 4 * v] = p.vertices[v].point_m.x();
+        row[7 + 4 * v] = p.vertices[v].point_m.y();
+        row[8 + 4 * v] = p.vertices[v].point_m.z();
+        row[9 + 4 * v] = p.vertices[v].part;
+      }
+    }
+    share.sum_across_ranks(table);
+    Keeper all(k);
+    for (std::size_t r = 0; r < table.size() / stride; ++r) {
+      const double* row = &table[r * stride];
+      if (row[0] != 1.0) continue;
+      RecordedPath p;
+      p.path = static_cast<std::uint64_t>(row[1]);
+      p.branch = static_cast<int>(row[2]);
+      p.order = static_cast<int>(row[3]);
+      p.pst = row[4];
+      for (std::size_t v = 0; v < static_cast<std::size_t>(row[5]); ++v)
+        p.vertices.push_back({Eigen::Vector3d(row[6 + 4 * v], row[7 + 4 * v], row[8 + 4 * v]), static_cast<int>(row[9 + 4 * v])});
+      all.offer(std::move(p));
+    }
+    best = std::move(all);
+  }
   TopPaths out;
   out.paths_traced = std::min(options.paths_per_angle, blocks * kPathsPerBlock);
   const Estimate e = estimate_from_sums(totals[0].sum, totals[0].sum_sq, totals[0].paths);
