@@ -28,10 +28,11 @@
 // with probability q = 1/2, from an incoming direction sampled from the scatter (its weight/q).
 // Each path uses Rng(seed, kAdjointStream, path index); blocks merge in a fixed order.
 //
-// Shadow rays towards directions whose ray misses the entrance cap (raytrace/escape_sampler.h)
-// are traced with probability 1/16 and weight 16, one draw per vertex for all of them (unbiased;
-// in a baffle closed at the sides all of them are blocked, so the numbers are those without the
-// roulette).
+// Shadow rays predicted blocked (they miss the entrance cap or cross an opaque ring of the baffle,
+// raytrace/sky_predictor.h) are traced with probability 1/64 and weight 64, one draw per vertex
+// for all of them (unbiased; where the prediction is right, as on every generated baffle, the
+// numbers are those of tracing every ray). A vertex visits only the directions whose rays cross
+// the cap (raytrace/direction_fans.h) unless that draw traces the predicted-blocked ones.
 //
 // estimate_adjoint_binned (issue 16, docs/model.md §1.11): the same paths, but at each vertex
 // deeper than one cap radius (and at the lumped scatter's pupil) kEscapeSamples directions s are

@@ -9,11 +9,11 @@
 // surface at z (within 1e-7 of the mesh height; a ray steps 1e-5 of the mesh height past each
 // surface it meets); it is trusted half a radius step inside its run.
 //
-// Only a prediction: a ray predicted blocked is traced by a roulette (probability 1/16, weight
-// 16; one draw per vertex for all of its such rays), so every estimate stays unbiased for any
-// mesh. Where the prediction is right, as on every generated baffle (a vane is opaque from its
-// aperture out to the tube), the numbers are those of tracing every ray, bit for bit, and the
-// blocked rays are not traced.
+// Only a prediction: a ray predicted blocked is traced by a roulette (in the adjoint probability
+// 1/64, weight 64; one draw per vertex for all of its such rays), so every estimate stays
+// unbiased for any mesh. Where the prediction is right, as on every generated baffle (a vane is
+// opaque from its aperture out to the tube), the numbers are those of tracing every ray, bit for
+// bit, and the blocked rays are not traced.
 #include <span>
 #include <vector>
 
