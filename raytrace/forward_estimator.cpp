@@ -335,15 +335,17 @@ ForwardBlocks::ForwardBlocks(const PstProblem& problem, std::span<const SourceDi
     sources_.emplace_back(d, problem.scene->vertices_m(), problem.receiver.aperture_radius_m());
 }
 
-void ForwardBlocks::trace(std::size_t angle, std::uint64_t block, Tally& tally) const {
+void ForwardBlocks::trace(std::size_t angle, std::uint64_t block, Tally& tally, PathRecorder* recorder) const {
   const CollimatedSource& source = sources_[angle];
-  const PathContext context{problem_, options_, nee_, nee_ && options_.multiple_importance,
-                            source.disk_area_m2() / problem_.receiver.averaging_area_m2()};
+  PathContext context{problem_, options_, nee_, nee_ && options_.multiple_importance,
+                      source.disk_area_m2() / problem_.receiver.averaging_area_m2()};
+  context.recorder = recorder;
   const std::uint64_t first = block * kPathsPerBlock;
   const std::uint64_t last = std::min(options_.paths_per_angle, first + kPathsPerBlock);
   for (std::uint64_t path = first; path < last; ++path) {
     Rng rng(options_.seed, angle, path);
     const Ray start = source.sample(rng);
+    if (recorder) recorder->start(path, start.origin_m);
     trace_path(context, start, rng, tally);
   }
 }

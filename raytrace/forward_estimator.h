@@ -32,6 +32,8 @@
 
 namespace stray::raytrace {
 
+class PathRecorder;
+
 PstCurve estimate_forward(const PstProblem& problem, std::span<const SourceDirection> directions,
                           const PstOptions& options, bool next_event_estimation);
 
@@ -41,7 +43,8 @@ class ForwardBlocks {
  public:
   ForwardBlocks(const PstProblem& problem, std::span<const SourceDirection> directions, const PstOptions& options,
                 bool next_event_estimation);
-  void trace(std::size_t angle, std::uint64_t block, Tally& tally) const;
+  // recorder (optional, raytrace/top_paths.h): told of each path's start and of every score's path.
+  void trace(std::size_t angle, std::uint64_t block, Tally& tally, PathRecorder* recorder = nullptr) const;
 
  private:
   const PstProblem& problem_;

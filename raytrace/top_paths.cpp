@@ -1,13 +1,11 @@
 #include "raytrace/top_paths.h"
 
 #include <algorithm>
-#include <cmath>
 
 #include "core/error.h"
-#include "core/interrupt.h"
 #include "core/work_share.h"
 #include "raytrace/block_runner.h"
-#include "raytrace/forward_path.h"
+#include "raytrace/forward_estimator.h"
 
 namespace stray::raytrace {
 
@@ -95,8 +93,8 @@ TopPaths trace_top_paths(const PstProblem& problem, const SourceDirection& direc
   if (problem.receiver.traced())
     throw_input_error("stray paths: recording paths through a traced lens is not supported; use the exit receiver or "
                       "the ideal lens");
-  const CollimatedSource source(direction, problem.scene->vertices_m(), problem.receiver.aperture_radius_m());
-  const double scale = source.disk_area_m2() / problem.receiver.averaging_area_m2();
+  // Angle 0 of a one-direction forward curve: estimate_forward's own paths and scores.
+  const ForwardBlocks tracer(problem, std::span<const SourceDirection>(&direction, 1), options, true);
   Keeper best(k);
   std::mutex best_mutex;
   std::vector<Tally> totals(1, Tally(options.max_order, problem.tally_part_count()));
@@ -105,16 +103,7 @@ TopPaths trace_top_paths(const PstProblem& problem, const SourceDirection& direc
   run.progress = options.progress;
   run.trace = [&](std::uint64_t block, std::size_t, std::span<Tally> tally) {
     Keeper local(k);
-    // As ForwardBlocks traces angle 0 of a one-direction curve: the same paths and scores.
-    PathContext context{problem, options, true, options.multiple_importance, scale};
-    context.recorder = &local;
-    const std::uint64_t first = block * kPathsPerBlock, last = std::min(options.paths_per_angle, first + kPathsPerBlock);
-    for (std::uint64_t path = first; path < last; ++path) {
-      Rng rng(options.seed, 0, path);
-      const Ray start = source.sample(rng);
-      local.start(path, start.origin_m);
-      trace_path(context, start, rng, tally[0]);
-    }
+    tracer.trace(0, block, tally[0], &local);
     const std::lock_guard<std::mutex> lock(best_mutex);
     local.merge_into(best);
   };
