@@ -74,11 +74,12 @@ Start start_on_receiver(const PstProblem& problem, Rng& rng) {
 }
 
 // One adjoint path's scattered scores by direction. Only the directions it scored are folded into
-// their tallies when it ends; the block adds the others as empty paths (the same sums: a zero
-// score adds nothing but the path count), so a path costs its scores, not the grid size.
+// their (per-block, zeroed) tallies when it ends; the block then adds the others as empty paths
+// (the same sums: a zero score adds nothing but the path count), so a path costs its scores, not
+// the grid size.
 class PathScores {
  public:
-  explicit PathScores(std::size_t n) : value_(n, 0.0), scored_(n, 0), paths_scored_(n, 0) {}
+  explicit PathScores(std::size_t n) : value_(n, 0.0), scored_(n, 0) {}
   void add(std::size_t j, double v) {
     if (!scored_[j]) {
       scored_[j] = 1;
@@ -89,24 +90,20 @@ class PathScores {
   void end_path(std::span<Tally> tallies) {
     for (std::size_t j : touched_) {
       tallies[j].add_path(PathScore{0.0, value_[j]});
-      ++paths_scored_[j];
       value_[j] = 0.0;
       scored_[j] = 0;
     }
     touched_.clear();
   }
+  // The block's tallies hold exactly its scored paths so far.
   void end_block(std::span<Tally> tallies, std::uint64_t block_paths) {
-    for (std::size_t j = 0; j < tallies.size(); ++j) {
-      tallies[j].add_empty_paths(block_paths - paths_scored_[j]);
-      paths_scored_[j] = 0;
-    }
+    for (Tally& t : tallies) t.add_empty_paths(block_paths - t.paths);
   }
 
  private:
   std::vector<double> value_;
   std::vector<std::uint8_t> scored_;
   std::vector<std::size_t> touched_;
-  std::vector<std::uint64_t> paths_scored_;
 };
 
 // The adjoint's scattered estimate `point` combined with the forward pass's direct part `d`.
