@@ -105,8 +105,10 @@ void trace_ideal_path(const PathContext& c, Ray ray, Rng& rng, Tally& tally) {
     const Hit hit = scene.intersect(ray);
     const Receiver::Crossing crossing = receiver.cross(ray.origin_m, ray.direction, hit.distance_m);
     if (crossing.through_aperture) {
-      // Where the ray crosses the aperture plane z = 0 (it goes down there).
-      const Eigen::Vector3d at = ray.origin_m - ray.origin_m.z() / ray.direction.z() * ray.direction;
+      // Where the ray crosses the aperture plane z = 0 (it goes down there), for the recorder only.
+      const Eigen::Vector3d at =
+          c.recorder ? Eigen::Vector3d(ray.origin_m - ray.origin_m.z() / ray.direction.z() * ray.direction)
+                     : Eigen::Vector3d::Zero();
       tally.energy.received += throughput;
       const double transmitted = lens ? throughput * lens->specular_transmittance(ray.direction) : throughput;
       if (crossing.detected) {
