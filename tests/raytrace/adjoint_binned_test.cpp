@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "raytrace/adjoint_estimator.h"
+#include "raytrace/bare_tube_check.h"
 #include "raytrace/direction_bins.h"
 #include "raytrace/escape_sampler.h"
 #include "raytrace/material_map.h"
@@ -107,17 +108,7 @@ TEST(AdjointBinned, BareTubeDirectPartIsTheClosedFormUpToTheCutOff) {
   const auto dirs = directions_deg({5, 15, 25, 29, 35});
   const PstCurve c = estimate_adjoint_binned(problem, dirs, options);
   ASSERT_EQ(c.method, "adjoint-binned");
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
-    const double t = dirs[i].theta_rad;
-    const double exact = std::cos(t) * test::circle_overlap_m2(kR, kL * std::tan(t)) / (kPi * kR * kR);
-    const PstPoint& p = c.points[i];
-    EXPECT_EQ(p.scattered.mean, 0.0);
-    EXPECT_NEAR(p.pst.mean, exact, 3 * p.pst.std_error + 1e-15) << p.theta_deg;
-    if (exact > 0) {
-      EXPECT_LT(p.pst.rel_error(), 0.01) << p.theta_deg;
-    }
-    std::printf("θ=%4.1f binned direct %.5e ± %.1e   closed form %.5e\n", p.theta_deg, p.pst.mean, p.pst.std_error, exact);
-  }
+  test::expect_bare_tube_direct_closed_form(c, dirs, kR, kL, "binned");
 }
 
 void expect_scattered_agreement(const PstProblem& problem, const std::vector<SourceDirection>& dirs, PstMethod method,

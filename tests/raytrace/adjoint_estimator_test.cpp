@@ -5,6 +5,7 @@
 // tube the adjoint finds no scattered light and its direct part is the closed form
 // cos θ·A(R, R, L tan θ)/(πR²).
 #include "raytrace/adjoint_estimator.h"
+#include "raytrace/bare_tube_check.h"
 
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "core/units.h"
 #include "raytrace/material_map.h"
 #include "raytrace/test_meshes.h"
+#include "raytrace/test_problem.h"
 
 namespace stray::raytrace {
 namespace {
@@ -68,10 +70,7 @@ TEST(AdjointEstimator, BareTubeHasOnlyTheClosedFormDirectPart) {
   // 2048 facets: the circumscribed polygon's opening is wider than the circle, which near the
   // cut-off raises the lens area (by 0.2 % at 29° with 256 facets, 64× less with these).
   const Scene scene(test::mesh_of({test::tube_part("tube", kR, 0.0, kL, 2048)}));
-  PstProblem problem;
-  problem.scene = &scene;
-  problem.materials = assign_materials({parse_material_rule("*=absorber", "test")}, scene.part_names());
-  problem.receiver = Receiver::exit_aperture(kR);
+  const PstProblem problem = test::problem_for(scene, "absorber", Receiver::exit_aperture(kR));
   PstOptions options;
   options.paths_per_angle = 200'000;
   // The direct part comes from the exit side, each direction from every 8th path: still within
@@ -79,17 +78,7 @@ TEST(AdjointEstimator, BareTubeHasOnlyTheClosedFormDirectPart) {
   // beyond it.
   const auto dirs = directions_deg({5, 15, 25, 29, 35});
   const PstCurve adj = compute_pst(problem, dirs, PstMethod::adjoint, options);
-  for (std::size_t i = 0; i < dirs.size(); ++i) {
-    const double t = dirs[i].theta_rad;
-    const double exact = std::cos(t) * test::circle_overlap_m2(kR, kL * std::tan(t)) / (kPi * kR * kR);
-    const PstPoint& p = adj.points[i];
-    EXPECT_EQ(p.scattered.mean, 0.0);
-    EXPECT_NEAR(p.pst.mean, exact, 3 * p.pst.std_error + 1e-15) << p.theta_deg;
-    if (exact > 0) {
-      EXPECT_LT(p.pst.rel_error(), 0.01) << p.theta_deg;
-    }
-    std::printf("θ=%4.1f adjoint direct %.5e ± %.1e   closed form %.5e\n", p.theta_deg, p.pst.mean, p.pst.std_error, exact);
-  }
+  test::expect_bare_tube_direct_closed_form(adj, dirs, kR, kL, "adjoint");
 }
 
 }  // namespace
