@@ -3,7 +3,6 @@
 // meridional view (PNG) and a JSON summary.
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,12 +40,6 @@ struct PathsOptions {
   bool json = false;
 };
 
-std::string lower_ext(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
-
 void run_paths(const PathsOptions& o, const std::function<bool(const char*)>& given, const GlobalOptions& global) {
   // Every input checked before any work or output.
   if (!o.baffle.empty() && !o.scenario.empty())
@@ -57,12 +50,13 @@ void run_paths(const PathsOptions& o, const std::function<bool(const char*)>& gi
   if (!std::isfinite(o.psi_deg)) throw_input_error("--psi-deg: must be finite");
   if (o.out.empty() && o.csv.empty() && o.plot.empty() && !o.json)
     throw_input_error("stray paths: nothing to write; give --out FILE.glb|.gltf, --csv FILE.csv, --plot FILE.png or --json");
-  if (!o.out.empty() && lower_ext(o.out) != ".glb" && lower_ext(o.out) != ".gltf")
+  if (!o.out.empty() && !geometry::is_gltf_path(o.out))
     throw_input_error("--out {}: the paths scene is glTF 2.0: use .glb or .gltf", o.out);
-  if (!o.csv.empty() && lower_ext(o.csv) != ".csv") throw_input_error("--csv {}: use a .csv file", o.csv);
-  if (!o.plot.empty() && lower_ext(o.plot) != ".png") throw_input_error("--plot {}: a plot image must be a .png file", o.plot);
+  if (!o.csv.empty() && geometry::lower_extension(o.csv) != ".csv") throw_input_error("--csv {}: use a .csv file", o.csv);
+  if (!o.plot.empty() && geometry::lower_extension(o.plot) != ".png")
+    throw_input_error("--plot {}: a plot image must be a .png file", o.plot);
   if (work_share().distributed())
-    throw_input_error("stray paths: runs in one process (its top paths are not summed over MPI ranks); start it without mpirun");
+    throw_input_error("stray paths: runs in one process; start it without mpirun");
 
   geometry::Mesh mesh;
   std::vector<raytrace::MaterialRule> rules;

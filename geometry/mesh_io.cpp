@@ -21,13 +21,18 @@
 namespace stray::geometry {
 namespace fs = std::filesystem;
 
-namespace {
-
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
+
+bool is_gltf_path(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".glb" || ext == ".gltf";
+}
+
+namespace {
 
 // The exporter id for each extension we write (see the table in mesh_io.h).
 struct ExportFormat {
@@ -374,9 +379,9 @@ void export_mesh(const Mesh& mesh, const std::string& path, LengthUnit unit) { w
 
 void export_scene(const Mesh& mesh, const std::vector<std::array<double, 4>>& part_rgba, std::span<const LineSet> lines,
                   const std::string& path, LengthUnit unit) {
-  const std::string ext = lower_extension(path);
-  if (ext != ".glb" && ext != ".gltf")
-    throw_input_error("{}: a scene with paths is written as glTF 2.0 (.glb or .gltf), not '{}'", path, ext);
+  if (!is_gltf_path(path))
+    throw_input_error("{}: a scene with paths is written as glTF 2.0 (.glb or .gltf), not '{}'", path,
+                      lower_extension(path));
   STRAY_CHECK(part_rgba.size() == mesh.parts.size());
   write_scene(mesh, &part_rgba, lines, path, unit);
 }

@@ -53,6 +53,11 @@ inline constexpr double kMaxCoordinate_m = 50.0;
 // `stray baffle inspect` reports open and non-manifold edge counts.
 Mesh import_mesh(const std::string& path, LengthUnit unit = LengthUnit::mm);
 
+// The extension of `path`, with the dot, lower case ("" when none).
+std::string lower_extension(const std::string& path);
+// Whether `path` names a glTF 2.0 file (.glb or .gltf, any case): what export_scene writes.
+bool is_gltf_path(const std::string& path);
+
 // Extensions export_mesh accepts (with the dot, lower case).
 std::vector<std::string> export_extensions();
 
