@@ -19,16 +19,16 @@ double disk_overlap_area_m2(double r1, double r2, double d) {
 }
 
 ExitDirect::ExitDirect(const Scene& scene, double exit_radius_m, const SkyPredictor& sky, double whole_disk_chance)
-    : scene_(scene), exit_radius_m_(exit_radius_m), sky_(sky), cap_(sky.cap()), whole_disk_chance_(whole_disk_chance) {
-  STRAY_CHECK(exit_radius_m > 0 && cap_.radius_m > 0 && whole_disk_chance > 0 && whole_disk_chance <= 1);
+    : scene_(scene), exit_radius_m_(exit_radius_m), sky_(sky), whole_disk_chance_(whole_disk_chance) {
+  STRAY_CHECK(exit_radius_m > 0 && sky_.cap().radius_m > 0 && whole_disk_chance > 0 && whole_disk_chance <= 1);
 }
 
 ExitDirect::Direction ExitDirect::prepare(const Eigen::Vector3d& s) const {
   Direction p;
   p.s = s;
   if (!(s.z() > 0)) return p;  // from behind the exit plane: no direct light
-  const double r1 = exit_radius_m_, r2 = cap_.radius_m;
-  p.centre = -cap_.z_m / s.z() * Eigen::Vector2d(s.x(), s.y());
+  const double r1 = exit_radius_m_, r2 = sky_.cap().radius_m;
+  p.centre = -sky_.cap().z_m / s.z() * Eigen::Vector2d(s.x(), s.y());
   const double d = p.centre.norm();
   p.lens_area_m2 = disk_overlap_area_m2(r1, r2, d);
   p.lens_chance = p.lens_area_m2 > 0 ? 1.0 - whole_disk_chance_ : 0.0;
@@ -50,7 +50,7 @@ ExitDirect::Direction ExitDirect::prepare(const Eigen::Vector3d& s) const {
 double ExitDirect::sample(const Direction& p, double miss_weight, Rng& rng) const {
   const Eigen::Vector3d& s = p.s;
   if (!(s.z() > 0)) return 0.0;
-  const double r1 = exit_radius_m_, r2 = cap_.radius_m;
+  const double r1 = exit_radius_m_, r2 = sky_.cap().radius_m;
   const double exit_area = kPi * r1 * r1;
   auto in_lens = [&](const Eigen::Vector2d& y) { return y.squaredNorm() <= r1 * r1 && (y - p.centre).squaredNorm() <= r2 * r2; };
   // No lens: every ray from the disk misses the cap (it can leave only through a side opening),

@@ -39,7 +39,6 @@ class ExitDirect {
   const Scene& scene_;
   double exit_radius_m_;
   const SkyPredictor& sky_;
-  EntranceCap cap_;
   double whole_disk_chance_;
 };
 
