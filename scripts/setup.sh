@@ -15,6 +15,8 @@ packages=(
   libopenmpi-dev openmpi-bin
   libnlopt-cxx-dev
   clang-14 libfuzzer-14-dev
+  python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest
+  chromium chromium-driver python3-selenium
 )
 
 missing=()
