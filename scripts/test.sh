@@ -7,6 +7,10 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${STRAY_BUILD_DIR:-$here/build}"
 bash "$here/scripts/setup.sh" "$build"
 ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)"
+# The default run's report.html in headless Chromium: images load, no console error, the Answers
+# table on the first screen, nothing outside its folder, a non-blank screenshot; --self-test
+# breaks copies of it and expects each check to fail (tests/report/browser_check.py).
+/usr/bin/python3 "$here/tests/report/browser_check.py" "$build/app/stray" --self-test
 # The folder dependency rule of the house (README "Layout").
 /usr/bin/python3 "$here/scripts/check_layout.py"
 
