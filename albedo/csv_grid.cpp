@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 
 namespace stray::albedo {
@@ -16,6 +17,7 @@ GridUnits parse_grid_units(const std::string& text) {
 }
 
 ReflectanceGrid read_csv_grid(const std::string& path, GridUnits units) {
+  note_input_file(path);
   std::ifstream in(path);
   if (!in) throw_input_error("{}: cannot open the CSV grid file", path);
   return read_csv_grid(in, path, units);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/units.h"
 
@@ -34,6 +35,7 @@ double number(const std::string& path, int line_no, const std::string& column, c
 }  // namespace
 
 PstTable PstTable::read_csv(const std::string& path) {
+  note_input_file(path);
   std::ifstream in(path);
   if (!in) throw_input_error("{}: cannot open the PST file", path);
   std::string line;

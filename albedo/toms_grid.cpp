@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 
 namespace stray::albedo {
@@ -78,6 +79,7 @@ bool looks_like_toms_file(const std::string& path) {
 }
 
 ReflectanceGrid read_toms_grid(const std::string& path, std::string* title) {
+  note_input_file(path);
   std::ifstream in(path);
   if (!in) throw_input_error("{}: cannot open the TOMS grid file", path);
   return read_toms_grid(in, path, title);

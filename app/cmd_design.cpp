@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "app/checkpoint_options.h"
 #include "app/command_registry.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -26,11 +27,13 @@ struct DesignOptions {
   double at_deg = -1, altitude_km = -1;
   std::string out = "design";
   bool quick = false, json = false;
+  CheckpointFlags checkpoint;
 };
 
-void run_design(const DesignOptions& o, const GlobalOptions& global) {
+void run_design(const DesignOptions& o, const GlobalOptions& global, const std::function<void(double)>& checkpoint_interval) {
   study::DesignRequest q;
   q.base = study::Scenario::from_command_line(o.scenario, o.sets);
+  checkpoint_interval(q.base.number("run.checkpoint_minutes"));
   q.scenario_label = o.scenario.empty() ? "built-in default" : o.scenario;
   q.vary = o.vary;
   q.constraints = o.constraints;
@@ -93,7 +96,10 @@ void add_design_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
   cmd->add_flag("--quick", o->quick, "Few paths and coarse grids (smoke test)");
   cmd->add_flag("--json", o->json, "Print design.json instead of the markdown table");
-  cmd->callback([o, &global] { run_design(*o, global); });
+  add_checkpoint_options(cmd, o->checkpoint);
+  cmd->callback([o, &global] {
+    with_checkpoints(o->checkpoint, global, [&](const std::function<void(double)>& interval) { run_design(*o, global, interval); });
+  });
 }
 
 const CommandRegistration reg{"design", 86, &add_design_command};

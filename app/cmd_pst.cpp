@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/checkpoint_options.h"
 #include "app/command_registry.h"
 #include "raytrace/block_runner.h"
 #include "app/lens_options.h"
@@ -45,6 +46,7 @@ struct PstOptionsCli {
   std::string baffle, scenario, angles, out, plot, units = "mm";
   double azimuth_deg = 0.0;
   std::vector<std::string> materials;
+  CheckpointFlags checkpoint;
   std::string receiver = "exit", mask = "none", method = "forward";
   double aperture_radius_mm = kDefaultApertureRadiusMm;
   double focal_length_mm = kDefaultFocalLengthMm;
@@ -77,6 +79,7 @@ struct PstJob {
   int max_ghost_order = 2;
   double aperture_radius_mm = 0.0, focal_length_mm = 0.0;
   std::optional<study::LensSetup> lens;  // --lens / optics.model = "lens": the traced lens
+  double checkpoint_minutes = 10.0;       // run.checkpoint_minutes of the scenario
 };
 
 raytrace::PstMethod parse_method(const std::string& name) {
@@ -175,6 +178,7 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   PstJob job;
   job.mesh = setup.mesh;
   job.mesh_label = setup.baffle_source;
+  job.checkpoint_minutes = scenario.number("run.checkpoint_minutes");
   job.method = given("--method") ? parse_method(o.method) : setup.method;
   job.angles_deg = given("--angles") ? study::parse_range(o.angles, "--angles", 100'000) : setup.angles_deg;
   job.azimuths_deg = given("--azimuth-deg") ? std::vector<double>{o.azimuth_deg} : setup.azimuths_deg;
@@ -289,7 +293,8 @@ plot::Figure pst_plot(const raytrace::PstCurve& curve, const PstOptionsCli& o, c
   return plot::pst_figure(plot);
 }
 
-void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& given, const GlobalOptions& global) {
+void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& given, const GlobalOptions& global,
+             const std::function<void(double)>& checkpoint_interval) {
   // Validate every input before any work or output.
   if (!o.baffle.empty() && !o.scenario.empty())
     throw_input_error("--baffle {} and --scenario {}: give one of them (the scenario names its baffle in [baffle])",
@@ -307,6 +312,7 @@ void run_pst(const PstOptionsCli& o, const std::function<bool(const char*)>& giv
       throw_input_error("--out {}: unknown output format '{}' (use .csv or .json)", o.out, out_ext);
   }
   const PstJob job = o.scenario.empty() ? job_from_flags(o, given) : job_from_scenario(o, given, global.seed);
+  checkpoint_interval(job.checkpoint_minutes);
   for (double a : job.angles_deg)
     if (a < 0 || a > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", a);
   // With a traced lens: one scene of the baffle, the lens's mechanical parts and optical surfaces.
@@ -466,8 +472,11 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--exclusion-deg", o->exclusion_deg, "--plot: mark this exclusion angle, deg (default: not drawn)");
   add_lens_flags(*cmd, o->lens, "--receiver focal");
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
+  add_checkpoint_options(cmd, o->checkpoint);
   cmd->callback([o, cmd, &global] {
-    run_pst(*o, [cmd](const char* flag) { return cmd->count(flag) > 0; }, global);
+    with_checkpoints(o->checkpoint, global, [&](const std::function<void(double)>& interval) {
+      run_pst(*o, [cmd](const char* flag) { return cmd->count(flag) > 0; }, global, interval);
+    });
   });
 }
 

@@ -15,6 +15,7 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include "app/checkpoint_options.h"
 #include "app/command_registry.h"
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -40,6 +41,7 @@ struct RunOptions {
   bool quick = false;
   bool print_defaults = false;
   std::vector<std::string> sets;
+  CheckpointFlags checkpoint;
 };
 
 std::string shell_output(const std::string& command) {
@@ -74,13 +76,14 @@ void git_revision(study::RunMeta& meta) {
     meta.git_revision += "-dirty";
 }
 
-void run_command(const RunOptions& o, const GlobalOptions& global) {
+void run_command(const RunOptions& o, const GlobalOptions& global, const std::function<void(double)>& checkpoint_interval) {
   if (o.print_defaults) {
     fmt::print("{}", study::scenario_reference());
     return;
   }
   const auto t_setup = Clock::now();
   const study::Scenario scenario = study::Scenario::from_command_line(o.scenario, o.sets);
+  checkpoint_interval(scenario.number("run.checkpoint_minutes"));
   const fs::path dir = o.out;
   if (dir.empty()) throw_input_error("--out: empty folder name");
   if (fs::exists(dir) && !fs::is_directory(dir)) throw_input_error("--out {}: exists and is not a folder", o.out);
@@ -127,7 +130,10 @@ void add_run_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_flag("--quick", o->quick, "Fast smoke run: few paths, coarse grids (same as run.quick = true)");
   cmd->add_flag("--print-defaults", o->print_defaults, "Print every scenario key with unit, default and meaning, then exit");
   cmd->add_option("--set", o->sets, "Override one scenario key, KEY=TOML_VALUE (e.g. pst.rays=20000), repeatable");
-  cmd->callback([o, &global] { run_command(*o, global); });
+  add_checkpoint_options(cmd, o->checkpoint);
+  cmd->callback([o, &global] {
+    with_checkpoints(o->checkpoint, global, [&](const std::function<void(double)>& interval) { run_command(*o, global, interval); });
+  });
 }
 
 const CommandRegistration reg{"run", 80, &add_run_command};

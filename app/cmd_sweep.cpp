@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "app/checkpoint_options.h"
 #include "app/command_registry.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -28,11 +29,13 @@ struct SweepOptions {
   double altitude_km = -1;
   std::string out = "sweep";
   bool quick = false;
+  CheckpointFlags checkpoint;
 };
 
-void run_sweep(const SweepOptions& o, const GlobalOptions& global) {
+void run_sweep(const SweepOptions& o, const GlobalOptions& global, const std::function<void(double)>& checkpoint_interval) {
   study::SweepRequest q;
   q.base = study::Scenario::from_command_line(o.scenario, o.sets);
+  checkpoint_interval(q.base.number("run.checkpoint_minutes"));
   q.scenario_label = o.scenario.empty() ? "built-in default" : o.scenario;
   q.vary = o.vary;
   q.meshes = o.meshes;
@@ -73,7 +76,10 @@ void add_sweep_command(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--set", o->sets, "Override one scenario key, KEY=TOML_VALUE, repeatable");
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
   cmd->add_flag("--quick", o->quick, "Few paths and coarse grids (smoke test)");
-  cmd->callback([o, &global] { run_sweep(*o, global); });
+  add_checkpoint_options(cmd, o->checkpoint);
+  cmd->callback([o, &global] {
+    with_checkpoints(o->checkpoint, global, [&](const std::function<void(double)>& interval) { run_sweep(*o, global, interval); });
+  });
 }
 
 const CommandRegistration reg{"sweep", 85, &add_sweep_command};

@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <oneapi/tbb/global_control.h>
 
+#include "app/checkpoint_options.h"
 #include "app/command_registry.h"
 #include "app/mpi_context.h"
 #include "core/error.h"
@@ -114,6 +115,7 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failu
 
 int main(int argc, char** argv) {
   install_stop_handlers();
+  stray::app::remember_command_line(argc, argv);
   int code = kExitInternal;
   try {
     stray::app::MpiContext mpi(argc, argv);

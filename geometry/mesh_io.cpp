@@ -16,6 +16,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 
 namespace stray::geometry {
@@ -244,6 +245,7 @@ Mesh import_mesh(const std::string& path, LengthUnit unit) {
   if (ext == ".obj") lint_obj(path);
   // Remove points and lines up front so that they do not count as faces.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  note_input_file(path);  // its content hash joins a checkpoint's fingerprint (core/checkpoint.h)
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr) {

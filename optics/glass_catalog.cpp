@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 #include "optics/toml_support.h"
 
@@ -145,6 +146,7 @@ Glass model_glass(std::string name, double nd, double vd) {
 GlassCatalog GlassCatalog::load(const std::filesystem::path& file) {
   const std::string f = file.string();
   if (!std::filesystem::is_regular_file(file)) throw_input_error("{}: glass catalogue not found", f);
+  note_input_file(file);
   toml::table root;
   try {
     root = toml::parse_file(f);

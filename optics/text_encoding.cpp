@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 
 namespace stray::optics {
@@ -86,6 +87,7 @@ std::string decode_text(std::string_view bytes) {
 
 std::string read_text_file(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file)) throw_input_error("{}: file not found", file.string());
+  note_input_file(file);
   std::ifstream in(file, std::ios::binary);
   std::ostringstream bytes;
   bytes << in.rdbuf();

@@ -8,8 +8,10 @@
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/interrupt.h"
+#include "core/log.h"
 #include "core/work_share.h"
 #include "raytrace/tally_reduce.h"
 
@@ -23,6 +25,24 @@ std::uint64_t run_blocks(const BlockRun& run, std::span<Tally> totals) {
   std::atomic<std::size_t> done{0};
   std::vector<Tally> chunk;
   std::uint64_t first = 0;
+  // Checkpoints (core/checkpoint.h): a resumed run restores its totals after the last chunk the
+  // checkpoint holds and goes on from there (its chunks, and so its sums, are those of an
+  // uninterrupted run); a finished one is not traced again.
+  const CheckpointedRun checkpoint = run.checkpoint ? CheckpointedRun() : CheckpointedRun::none();
+  if (const CheckpointEntry* saved = checkpoint.resumed()) {
+    const bool fits = saved->counts.size() == 2 && saved->counts[0] == run.slots &&
+                      saved->counts[1] == flat_size(totals.front()) && saved->blocks_done <= run.n_blocks &&
+                      (saved->complete || saved->blocks_done % kBlocksPerChunk == 0) &&
+                      unflatten_tallies(saved->values, totals);
+    if (!fits)
+      throw_input_error("{} does not fit this run ({} slots of {} values, {} blocks): the inputs differ",
+                        checkpoint.where(), run.slots, flat_size(totals.front()), run.n_blocks);
+    first = saved->blocks_done;
+    log_info("checkpoint: {}: {} of {} blocks restored{}", checkpoint.where(), first, run.n_blocks,
+             saved->complete ? " (finished)" : "");
+    done = static_cast<std::size_t>(share.owned_count(static_cast<std::size_t>(first) * per_block));
+    if (saved->complete) return first;
+  }
   while (first < run.n_blocks) {
     const std::uint64_t last = std::min(run.n_blocks, first + kBlocksPerChunk);
     const std::size_t blocks = static_cast<std::size_t>(last - first);
@@ -47,7 +67,10 @@ std::uint64_t run_blocks(const BlockRun& run, std::span<Tally> totals) {
     for (std::size_t b = 0; b < blocks; ++b)
       for (std::size_t s = 0; s < run.slots; ++s) totals[s].merge(chunk[b * run.slots + s]);
     first = last;
-    if (run.enough && first < run.n_blocks && run.enough(totals, first)) break;
+    const bool stop = run.enough && first < run.n_blocks && run.enough(totals, first);
+    if (checkpoint.active())
+      checkpoint.save({first, stop || first >= run.n_blocks, {run.slots, flat_size(totals.front())}, flatten_tallies(totals)});
+    if (stop) break;
   }
   return first;
 }

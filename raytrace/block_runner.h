@@ -7,7 +7,9 @@
 //  - the totals are bit-identical to merging every block in order at the end, for any thread or
 //    rank count;
 //  - a run can stop after any chunk (`enough`, the relative-error trigger of PstOptions) and the
-//    stop depends only on the totals, never on the thread count.
+//    stop depends only on the totals, never on the thread count;
+//  - after each chunk the totals go into the command's checkpoint (core/checkpoint.h), and a
+//    resumed run starts from the chunk after the last one saved, ending bit-identical.
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -30,6 +32,9 @@ struct BlockRun {
   // After each chunk, with the totals so far: true stops the run (may be empty).
   std::function<bool(std::span<const Tally> totals, std::uint64_t blocks_done)> enough;
   std::function<void(double)> progress;  // fraction of the tasks of [0, n_blocks) done (may be empty)
+  // Takes part in the command's checkpoints (core/checkpoint.h). false for runs whose trace keeps
+  // state beside the tallies (raytrace/top_paths.h's recorder), which are always traced again.
+  bool checkpoint = true;
 };
 
 // Merges into totals[slot] (zeroed tallies of the run's shape, totals.size() == slots). Returns

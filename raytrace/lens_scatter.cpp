@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/units.h"
 #include "optics/glass_catalog.h"
@@ -166,6 +167,7 @@ LensScatter::Term parse_term(std::string_view text, std::string_view context, do
     std::filesystem::path file{std::string(params)};
     if (file.is_relative() && !base_dir.empty()) file = base_dir / file;
     t.kind = LensScatter::TermKind::table;
+    note_input_file(file);
     std::ifstream in(file);
     if (!in) throw_input_error("{}: cannot open lens scatter table '{}'", where, file.string());
     t.lobe = LensScatter::read_table(in, file.string());

@@ -41,6 +41,30 @@ const double* get(Tally& t, const double* in) {
 
 std::size_t flat_size(const Tally& t) { return kScalars + t.by_order.size() + t.by_part.size(); }
 
+std::vector<double> flatten_tallies(std::span<const Tally> tallies) {
+  std::size_t n = 0;
+  for (const Tally& t : tallies) n += flat_size(t);
+  std::vector<double> flat(n);
+  double* out = flat.data();
+  for (const Tally& t : tallies) out = put(t, out);
+  return flat;
+}
+
+bool unflatten_tallies(std::span<const double> flat, std::span<Tally> tallies) {
+  std::size_t n = 0;
+  for (const Tally& t : tallies) n += flat_size(t);
+  if (flat.size() != n) return false;
+  std::size_t at = 0;
+  for (const Tally& t : tallies) {
+    const double paths = flat[at];
+    if (!(paths >= 0 && paths < 9007199254740992.0 && std::floor(paths) == paths)) return false;
+    at += flat_size(t);
+  }
+  const double* in = flat.data();
+  for (Tally& t : tallies) in = get(t, in);
+  return true;
+}
+
 void sum_tallies_across_ranks(std::span<Tally> tallies) {
   const WorkShare& share = work_share();
   if (!share.distributed() || tallies.empty()) return;

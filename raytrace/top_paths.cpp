@@ -100,6 +100,7 @@ TopPaths trace_top_paths(const PstProblem& problem, const SourceDirection& direc
   std::vector<Tally> totals(1, Tally(options.max_order, problem.tally_part_count()));
   BlockRun run;
   run.n_blocks = (options.paths_per_angle + kPathsPerBlock - 1) / kPathsPerBlock;
+  run.checkpoint = false;  // the recorder keeps the paths beside the tallies: always traced again
   run.progress = options.progress;
   run.trace = [&](std::uint64_t block, std::size_t, std::span<Tally> tally) {
     Keeper local(k);

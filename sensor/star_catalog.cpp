@@ -7,6 +7,7 @@
 #include <fstream>
 #include <optional>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/units.h"
 
@@ -36,6 +37,7 @@ std::optional<double> parse_number(const std::string& text) {
 }
 
 std::ifstream open_catalog(const std::filesystem::path& path) {
+  note_input_file(path);
   std::ifstream in(path);
   if (!in) throw_input_error("{}: cannot open star catalogue", path.string());
   return in;

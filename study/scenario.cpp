@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "core/checkpoint.h"
 #include "core/error.h"
 
 namespace stray::study {
@@ -173,6 +174,7 @@ Scenario Scenario::load(const std::filesystem::path& file) {
   s.file_ = file;
   if (!std::filesystem::is_regular_file(file))
     throw_input_error("{}: scenario file not found", file.string());
+  note_input_file(file);
   toml::table table;
   try {
     table = toml::parse_file(file.string());

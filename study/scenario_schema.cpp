@@ -93,6 +93,7 @@ const std::vector<KeySpec>& scenario_schema() {
       key("outputs.plots", K::boolean, "true", "", "Write the PNG figures (and embed them in report.html)"),
       // [run]
       key("run.quick", K::boolean, "false", "", "Smoke-test run: few paths, 2 deg PST step, 1 deg Earth grid, 8 orbit samples (same as --quick)"),
+      key("run.checkpoint_minutes", K::number, "10.0", "min", "Minutes between checkpoints when --checkpoint or --resume is given (0: after every chunk; --checkpoint-every overrides)", 0, 1e6),
   };
   return schema;
 }
