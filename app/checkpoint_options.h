@@ -20,9 +20,9 @@ struct CheckpointFlags {
 
 void add_checkpoint_options(CLI::App* cmd, CheckpointFlags& flags);
 
-// main keeps the command line: its words, without the flags that do not change the numbers
-// (--checkpoint, --checkpoint-every, --resume, --threads, --seed, --quiet), are the "command"
-// of the fingerprint.
+// main keeps the command line: its words, without the flags that change neither the numbers nor
+// the inputs (--checkpoint, --checkpoint-every, --resume, --threads, --quiet; the outputs --out,
+// --plot, --csv, --json; --seed, an item of its own), are the "command" of the fingerprint.
 void remember_command_line(int argc, char** argv);
 std::string fingerprint_command_line();
 

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <chrono>
@@ -141,6 +142,33 @@ void write_locked(Session& s) {
            bytes.size());
 }
 
+// "checkpoint: '--rays 20000', now: '--rays 30000'": the words between the common first and
+// last words of two command lines (whole texts when they have no word in common).
+std::string word_difference(const std::string& was, const std::string& now) {
+  const auto split = [](const std::string& s) {
+    std::vector<std::string> words;
+    std::size_t at = 0;
+    while (at <= s.size()) {
+      const std::size_t end = std::min(s.find(' ', at), s.size());
+      words.push_back(s.substr(at, end - at));
+      at = end + 1;
+    }
+    return words;
+  };
+  const std::vector<std::string> a = split(was), b = split(now);
+  std::size_t head = 0;
+  while (head < a.size() && head < b.size() && a[head] == b[head]) ++head;
+  std::size_t tail = 0;
+  while (tail < a.size() - head && tail < b.size() - head && a[a.size() - 1 - tail] == b[b.size() - 1 - tail]) ++tail;
+  const auto join = [&](const std::vector<std::string>& w) {
+    const std::size_t first = head > 0 ? head - 1 : head;  // one word of context: the flag of a value
+    std::string out;
+    for (std::size_t i = first; i < w.size() - tail; ++i) out += (out.empty() ? "" : " ") + w[i];
+    return out;
+  };
+  return fmt::format("checkpoint: '{}', now: '{}'", join(a), join(b));
+}
+
 std::string describe(const std::string& key) {
   if (key.starts_with("input ")) return "input file " + key.substr(6);
   return key;
@@ -230,8 +258,8 @@ void begin_checkpoints(const CheckpointSettings& settings) {
       const auto it = data.items.find(key);
       const std::string was = it == data.items.end() ? "(none)" : it->second;
       if (was != now)
-        throw_input_error("{}: the checkpoint does not match this run: the {} changed (checkpoint: '{}', now: '{}')",
-                          file, key, was, now);
+        throw_input_error("{}: the checkpoint does not match this run: the {} changed ({})", file, key,
+                          word_difference(was, now));
     };
     mismatch("version", settings.version);
     mismatch("seed", std::to_string(settings.seed));

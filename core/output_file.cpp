@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -57,9 +59,13 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
   commit_file_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw_input_error("{}: cannot open for writing", path.string());
+    errno = 0;
     writer(out);
     out.flush();
-    if (!out) throw_input_error("{}: write failed", path.string());
+    if (out) out.close();
+    // errno of the failing write(2): ENOSPC for a full disk, EFBIG past a file size limit.
+    if (!out) throw_input_error("{}: write failed: {}; the previous file is kept", path.string(),
+                                errno ? std::strerror(errno) : "unknown reason");
   });
 }
 
