@@ -31,5 +31,7 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${STRAY_BUILD_TYPE:-Release}" -DSTRAY_MPI="${STRAY_MPI:-ON}" "$@"
+# The Python module (python/, docs/python.md) with Debian's interpreter, whatever python3 is first on PATH.
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE="${STRAY_BUILD_TYPE:-Release}" -DSTRAY_MPI="${STRAY_MPI:-ON}" \
+  -DSTRAY_PYTHON="${STRAY_PYTHON:-ON}" -DPython3_EXECUTABLE=/usr/bin/python3 "$@"
 cmake --build "$build" --parallel "$(nproc)"

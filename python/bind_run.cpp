@@ -1,0 +1,76 @@
+// stray.run(...) → dict: the whole chain of `stray run` (study::run_chain) and its summary.json
+// (study::summary_json, the same writer), optionally with every output file of the run.
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <oneapi/tbb/global_control.h>
+#include <pybind11/stl.h>
+
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/log.h"
+#include "core/output_file.h"
+#include "core/work_share.h"
+#include "python/bindings.h"
+#include "stray/version.h"
+#include "study/chain.h"
+#include "study/report.h"
+#include "study/report_figures.h"
+#include "study/run_setup.h"
+
+namespace stray::python {
+
+void bind_run(py::module_& m) {
+  m.def(
+      "run",
+      [](const py::object& scenario, bool quick, const std::optional<std::string>& out, std::uint64_t seed,
+         std::optional<int> threads) {
+        namespace fs = std::filesystem;
+        using Clock = std::chrono::steady_clock;
+        const auto t_setup = Clock::now();
+        if (out && out->empty()) throw_input_error("--out: empty folder name");
+        if (out && fs::exists(*out) && !fs::is_directory(*out)) throw_input_error("--out {}: exists and is not a folder", *out);
+        const study::RunSetup setup = study::setup_run(scenario_arg(scenario), quick, seed);
+        study::RunMeta meta;
+        meta.version = kVersion;
+        meta.seed = seed;
+        meta.mpi_ranks = work_share().ranks;
+        meta.scenario_file = scenario_label(scenario);
+        // The CLI reads `git rev-parse HEAD` of the source tree (app/cmd_run.cpp); the module does not.
+        meta.git_revision = "unknown";
+        meta.git_revision_source = "not read by the Python module";
+        meta.setup_seconds = std::chrono::duration<double>(Clock::now() - t_setup).count();
+        const nlohmann::json summary = traced_call(threads, [&] {
+          meta.threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+          const auto t_start = Clock::now();
+          const study::ChainResult result = study::run_chain(setup, [&](int i, int n, const std::string& what) {
+            throw_if_stopped();
+            log_info("run: [{}/{}] {} (t = {:.1f} s)", i, n, what, std::chrono::duration<double>(Clock::now() - t_start).count());
+          });
+          std::vector<study::RunFigure> figures;
+          const auto t_fig = Clock::now();
+          if (out && setup.plots) figures = study::run_figures(setup, result);
+          meta.figures_seconds = std::chrono::duration<double>(Clock::now() - t_fig).count();
+          if (out)
+            replace_folder_atomically(*out, [&](const fs::path& tmp) { study::write_run_outputs(tmp, setup, result, figures, meta); });
+          return study::summary_json(setup, result, meta);
+        });
+        return to_python(summary);
+      },
+      py::arg("scenario") = py::none(), py::kw_only(), py::arg("quick") = false, py::arg("out") = py::none(),
+      py::arg("seed") = 1, py::arg("threads") = py::none(),
+      R"(run(scenario=None, *, quick=False, out=None, seed=1, threads=None) -> dict
+
+The whole chain of `stray run`: baffle -> PST (exit and focal) -> albedo cases -> exit/focal
+irradiance and the Sun -> orbit -> detection. Returns the summary.json of the run as a dict (the
+same writer): 'headline' (pst_exit_at_exclusion, required_elevation, worst_orbit_focal_w_m2 in
+W/m^2, detected_everywhere, min_margin, ...), 'cases', 'pst_exit', 'pst_focal', 'scenario', the
+seed, threads and timings in s. quick: few paths and coarse grids (run.quick). out: also write the
+report, summary.json, CSVs and figures into that folder, as `stray run --out DIR`. git_revision is
+'unknown' here (the CLI reads it from its source checkout).)");
+}
+
+}  // namespace stray::python
