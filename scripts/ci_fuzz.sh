@@ -8,7 +8,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-${STRAY_FUZZ_BUILD_DIR:-$here/build-fuzz}}"
 seconds="${STRAY_FUZZ_SECONDS:-60}"
-targets=(fuzz_toms_grid fuzz_csv_grid fuzz_catalog fuzz_scenario fuzz_lens_scatter fuzz_lens_file)
+targets=(fuzz_toms_grid fuzz_csv_grid fuzz_catalog fuzz_scenario fuzz_lens_scatter fuzz_lens_file fuzz_checkpoint)
 
 CC=clang-14 CXX=clang++-14 cmake -S "$here" -B "$build" -G Ninja -DSTRAY_FUZZ=ON -DSTRAY_BUILD_BENCH=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g"

@@ -3,7 +3,8 @@
 # compiled with (see the top-level CMakeLists.txt). Run with scripts/ci_fuzz.sh.
 set(fuzz_targets)
 foreach(spec fuzz_toms_grid=stray_albedo fuzz_csv_grid=stray_albedo fuzz_catalog=stray_sensor
-             fuzz_scenario=stray_study fuzz_lens_scatter=stray_raytrace fuzz_lens_file=stray_raytrace)
+             fuzz_scenario=stray_study fuzz_lens_scatter=stray_raytrace fuzz_lens_file=stray_raytrace
+             fuzz_checkpoint=stray_core)
   string(REPLACE "=" ";" parts ${spec})
   list(GET parts 0 target)
   list(GET parts 1 library)
