@@ -39,6 +39,8 @@ py::object optional_value(const AlbedoCaseResult& r, double value) {
 }  // namespace
 
 void bind_albedo(py::module_& m) {
+  py::options options;  // the docstrings start with their own signature, units named
+  options.disable_function_signatures();
   py::class_<AlbedoCaseResult>(m, "AlbedoCase",
                                "One Earth-albedo case (altitude H, mounting elevation phi) of a scenario: irradiance at "
                                "the baffle entrance and its off-axis spectrum, in W/m^2.")

@@ -45,6 +45,8 @@ py::dict pmt_dict(const sensor::StarmapperInputs& in, const sensor::DetectionSet
 }  // namespace
 
 void bind_detect(py::module_& m) {
+  py::options options;  // the docstrings start with their own signature, units named
+  options.disable_function_signatures();
   m.def(
       "detect",
       [](double stray_w_m2, const py::object& scenario, std::uint64_t seed) -> py::dict {

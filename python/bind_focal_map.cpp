@@ -80,6 +80,8 @@ FocalMap focal_map(const py::object& scenario, std::optional<double> altitude_km
 }  // namespace
 
 void bind_focal_map(py::module_& m) {
+  py::options options;  // the docstrings start with their own signature, units named
+  options.disable_function_signatures();
   py::class_<FocalMap>(m, "FocalMap",
                        "A focal-plane irradiance map: rows x cols pixels centred on the boresight image point, row 0 at "
                        "+y (top), column 0 at -x (left), as `stray render` writes it.")

@@ -86,6 +86,8 @@ PstResult trace(const py::object& scenario, const std::string& receiver, const p
 }  // namespace
 
 void bind_pst(py::module_& m) {
+  py::options options;  // the docstrings start with their own signature, units named
+  options.disable_function_signatures();
   using raytrace::PstPoint;
   py::class_<PstResult>(m, "PstResult",
                         "A traced PST curve: one entry per source direction (theta outer, psi inner). PST = E_out/E_in, "

@@ -24,6 +24,8 @@
 namespace stray::python {
 
 void bind_run(py::module_& m) {
+  py::options options;  // the docstrings start with their own signature, units named
+  options.disable_function_signatures();
   m.def(
       "run",
       [](const py::object& scenario, bool quick, const std::optional<std::string>& out, std::uint64_t seed,

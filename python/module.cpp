@@ -11,6 +11,7 @@
 namespace py = pybind11;
 
 PYBIND11_MODULE(stray, m) {
+
   m.doc() =
       "stray: ray-traced stray-light and baffle analysis for satellite star sensors (docs/python.md).\n\n"
       "The library behind the `stray` command line: scenarios, baffles, PST curves, Earth albedo, focal-plane\n"
