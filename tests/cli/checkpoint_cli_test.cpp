@@ -3,7 +3,8 @@
 //    --resume and another --threads, writes summary.json with exactly the numbers of an
 //    uninterrupted run (the timings and the thread count aside), and the same CSVs.
 //  - `stray pst` stopped by SIGINT exits 130 after writing its checkpoint; resumed, its JSON equals
-//    the uninterrupted one's; under `mpirun -np 2` too (when built with MPI).
+//    the uninterrupted one's; under `mpirun -np 2` too (when built with MPI). `stray sweep` (three
+//    block runs, one per variant) alike: summary.json and sweep.csv equal.
 //  - A resume is refused with exit 2 naming what changed: an input mesh edited since, another
 //    --rays; a truncated checkpoint is refused; none of them leaves an output file.
 //  - A full disk (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail with EFBIG) while writing the
@@ -108,6 +109,29 @@ TEST(Checkpoint, RunKilledAtRandomMomentsResumesToTheSameSummary) {
   for (const char* csv : {"pst_exit.csv", "pst_focal.csv", "albedo_cases.csv", "orbit.csv", "detection.csv"})
     EXPECT_EQ(slurp(plain / csv), slurp(resumed / csv)) << csv;
   EXPECT_FALSE(fs::exists(resumed.string() + ".tmp"));
+}
+
+TEST(Checkpoint, SweepStoppedBySigtermResumesToTheSameRanking) {
+  const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
+  const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "sweep.ckpt";
+  const std::vector<std::string> args{"sweep", kScenario, "--vary", "length_mm=80:120:20", "--set", "pst.rays=2000000",
+                                      "--quiet"};
+  std::string words;
+  for (const auto& w : args) words += " '" + w + "'";
+  const CliRun a = run_stray(words + " --out " + q(plain));
+  ASSERT_EQ(a.code, 0) << a.err;
+  std::vector<std::string> b = args;
+  b.insert(b.end(), {"--out", resumed.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"});
+  EXPECT_EQ(run_and_signal(b, 1.5, SIGTERM), 143);
+  ASSERT_TRUE(fs::exists(ckpt));
+  EXPECT_FALSE(fs::exists(resumed));
+  const CliRun c = run_stray(words + " --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
+  ASSERT_EQ(c.code, 0) << c.err;
+  json ja = json::parse(slurp(plain / "summary.json")), jb = json::parse(slurp(resumed / "summary.json"));
+  for (json* j : {&ja, &jb})
+    for (const char* k : {"timings_s", "threads", "seconds"}) j->erase(k);
+  EXPECT_EQ(ja, jb);
+  EXPECT_EQ(slurp(plain / "sweep.csv"), slurp(resumed / "sweep.csv"));
 }
 
 class CheckpointPst : public ::testing::Test {
