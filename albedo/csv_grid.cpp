@@ -6,7 +6,9 @@
 #include <fstream>
 
 #include "core/checkpoint.h"
+#include "albedo/grid_limits.h"
 #include "core/error.h"
+#include "geometry/input_limits.h"
 
 namespace stray::albedo {
 
@@ -30,7 +32,7 @@ ReflectanceGrid read_csv_grid(std::istream& in, const std::string& path, GridUni
   std::size_t n_lon = 0, n_lat = 0;
   std::string line;
   int line_no = 0, first_blank_line = 0;
-  while (std::getline(in, line)) {
+  while (geometry::read_bounded_line(in, line, kMaxGridTextLine, path, static_cast<std::size_t>(line_no) + 1)) {
     ++line_no;
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
     if (line.empty()) {
@@ -59,6 +61,9 @@ ReflectanceGrid read_csv_grid(std::istream& in, const std::string& path, GridUni
       if (rho > kMaxReflectance)
         throw_input_error("{}: line {}: column {}: reflectance {} {} exceeds {} (wrong --grid-units?)", path,
                           line_no, count, field, unit_name, kMaxReflectance / scale);
+      if (values.size() >= max_grid_cells())
+        throw_input_error("{}: line {}: column {}: more than {} cells; {}", path, line_no, count, max_grid_cells(),
+                          grid_cell_limit_text());
       values.push_back(rho);
       if (comma == std::string::npos) break;
       pos = comma + 1;

@@ -8,7 +8,9 @@
 #include <fmt/format.h>
 
 #include "core/checkpoint.h"
+#include "albedo/grid_limits.h"
 #include "core/error.h"
+#include "geometry/input_limits.h"
 
 namespace stray::albedo {
 namespace {
@@ -18,6 +20,9 @@ std::string strip_line_end(std::string line) {
     line.pop_back();
   return line;
 }
+
+// TOMS lines are under 100 characters; a longer one (a binary or sparse file) is refused.
+constexpr std::size_t kMaxTomsLine = 4096;
 
 bool blank(const std::string& s) { return s.find_first_not_of(" \t\r") == std::string::npos; }
 
@@ -73,7 +78,13 @@ Axis parse_axis(const std::string& path, int line_no, const std::string& line, b
 bool looks_like_toms_file(const std::string& path) {
   std::ifstream in(path);
   std::string line;
-  if (!std::getline(in, line) || !std::getline(in, line)) return false;
+  try {
+    if (!geometry::read_bounded_line(in, line, kMaxTomsLine, path, 1) ||
+        !geometry::read_bounded_line(in, line, kMaxTomsLine, path, 2))
+      return false;
+  } catch (const InputError&) {
+    return false;  // not TOMS; the CSV reader names the line
+  }
   const auto pos = line.find_first_not_of(" \t");
   return pos != std::string::npos && line.compare(pos, 10, "Longitudes") == 0;
 }
@@ -89,7 +100,7 @@ ReflectanceGrid read_toms_grid(std::istream& in, const std::string& path, std::s
   std::string line;
   int line_no = 0;
   auto next = [&](const char* what) {
-    if (!std::getline(in, line))
+    if (!geometry::read_bounded_line(in, line, kMaxTomsLine, path, static_cast<std::size_t>(line_no) + 1))
       throw_input_error("{}: line {}: file ends early, expected {}", path, line_no + 1, what);
     ++line_no;
     line = strip_line_end(line);
@@ -103,6 +114,9 @@ ReflectanceGrid read_toms_grid(std::istream& in, const std::string& path, std::s
 
   const auto n_lon = static_cast<std::size_t>(lon.bins);
   const auto n_lat = static_cast<std::size_t>(lat.bins);
+  if (static_cast<std::uint64_t>(n_lon) * n_lat > max_grid_cells())
+    throw_input_error("{}: line {}: the header announces {} × {} = {} cells; {}", path, line_no, n_lon, n_lat,
+                      static_cast<std::uint64_t>(n_lon) * n_lat, grid_cell_limit_text());
   // Grown row by row as the rows are read, so a header announcing a huge grid over a short file
   // fails with "file ends early" instead of allocating the announced size.
   std::vector<double> values;
@@ -182,7 +196,7 @@ ReflectanceGrid read_toms_grid(std::istream& in, const std::string& path, std::s
       done += count;
     }
   }
-  while (std::getline(in, line)) {
+  while (geometry::read_bounded_line(in, line, kMaxTomsLine, path, static_cast<std::size_t>(line_no) + 1)) {
     ++line_no;
     if (!blank(line))
       throw_input_error("{}: line {}: data after the last row (expected {} rows)", path, line_no, n_lat);

@@ -5,6 +5,7 @@
 //
 // and `main` adds every registered command, in `order`, to the CLI11 application. The setup
 // function creates the subcommand, its options, and a callback that does the work.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -18,6 +19,10 @@ struct GlobalOptions {
   int threads = 0;             // 0: all cores
   unsigned long long seed = 1;  // fixed default, printed in every output
   bool quiet = false;
+  // Input size limits (issue 18; docs/cli.md "Size limits"); main hands them to the readers.
+  std::uint64_t max_triangles = 10'000'000;     // geometry::kDefaultMaxTriangles
+  std::uint64_t max_grid_cells = 100'000'000;   // albedo::kDefaultMaxGridCells
+  std::uint64_t max_stars = 10'000'000;         // sensor::kDefaultMaxStars
 };
 
 using CommandSetup = void (*)(CLI::App& parent, const GlobalOptions& global);

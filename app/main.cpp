@@ -19,6 +19,9 @@
 #include "app/checkpoint_options.h"
 #include "app/command_registry.h"
 #include "app/mpi_context.h"
+#include "albedo/grid_limits.h"
+#include "geometry/input_limits.h"
+#include "sensor/star_catalog.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/log.h"
@@ -72,6 +75,16 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failu
           ""))
       ->capture_default_str();
   app.add_flag("--quiet", global.quiet, "Only warnings and errors on stderr");
+  // Input size limits (docs/cli.md "Size limits"): a larger input exits 2 naming the limit.
+  const auto at_least_one = CLI::Range(std::uint64_t{1}, std::uint64_t{1'000'000'000'000});
+  app.add_option("--max-triangles", global.max_triangles,
+                 "Refuse a mesh file announcing or holding more triangles (checked before it is read)")
+      ->check(at_least_one)->capture_default_str();
+  app.add_option("--max-grid-cells", global.max_grid_cells,
+                 "Refuse a reflectance grid file (TOMS, CSV) of more cells")
+      ->check(at_least_one)->capture_default_str();
+  app.add_option("--max-stars", global.max_stars, "Refuse a star catalogue of more stars")
+      ->check(at_least_one)->capture_default_str();
 
   for (const auto& command : registered_commands()) command.setup(app, global);
 
@@ -80,6 +93,9 @@ int run(int argc, char** argv, const stray::app::MpiContext& mpi, Failure& failu
   std::unique_ptr<tbb::global_control> thread_limit;
   app.parse_complete_callback([&] {
     if (global.quiet && log_level() < LogLevel::warn) set_log_level(LogLevel::warn);  // ranks > 0 stay at error
+    geometry::set_max_triangles(global.max_triangles);
+    albedo::set_max_grid_cells(global.max_grid_cells);
+    sensor::set_max_stars(global.max_stars);
     const int threads = global.threads > 0 ? global.threads
                                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,

@@ -18,6 +18,7 @@
 
 #include "core/checkpoint.h"
 #include "core/error.h"
+#include "geometry/input_limits.h"
 
 namespace stray::geometry {
 namespace fs = std::filesystem;
@@ -154,38 +155,60 @@ void embed_gltf_buffer(const std::string& path) {
 // Assimp's OBJ reader is lenient: a file cut short mid-statement ("v 0 1", "f 1 2") is read
 // without complaint and NaN coordinates pass. Lint the text first so that such files are refused
 // with the line number. Only statements we check are `v` (x y z [w]) and `f` (>= 3 corners whose
-// vertex index is within the file's vertex count, negative = relative).
+// vertex index is within the file's vertex count, negative = relative). Two streaming passes
+// (the first counts the vertices, the second checks the corners), one bounded line at a time, so
+// the lint's memory does not grow with the file; the first pass also counts the triangles
+// (corners − 2 per face) and the vertices against the limit (geometry/input_limits.h) and stops
+// at the first line past it, before assimp allocates anything.
 void lint_obj(const std::string& path) {
-  std::ifstream in(path);
+  std::size_t vertices = 0;
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    std::size_t line_no = 0;
+    std::uint64_t triangles = 0;
+    while (read_bounded_line(in, line, kMaxMeshTextLine, path, line_no + 1)) {
+      ++line_no;
+      if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+      std::istringstream tokens(line);
+      std::string keyword;
+      if (!(tokens >> keyword)) continue;
+      if (keyword == "v") {
+        std::vector<std::string> coords;
+        for (std::string tok; tokens >> tok;) coords.push_back(tok);
+        if (coords.size() < 3 || coords.size() > 4)
+          throw_input_error("{}: line {}: malformed vertex '{}' (expected x y z; truncated file?)", path, line_no, line);
+        ++vertices;
+        if (vertices > 3 * max_triangles())
+          throw_input_error("{}: line {}: more than {} vertices (at most 3 per allowed triangle); {}", path, line_no,
+                            3 * max_triangles(), triangle_limit_text());
+        for (const auto& c : coords) {
+          char* end = nullptr;
+          const double x = std::strtod(c.c_str(), &end);
+          if (end == c.c_str() || *end != '\0')
+            throw_input_error("{}: line {}: vertex {} has a malformed coordinate '{}'", path, line_no, vertices, c);
+          if (!std::isfinite(x))
+            throw_input_error("{}: line {}: vertex {} is not finite ('{}')", path, line_no, vertices, c);
+        }
+      } else if (keyword == "f") {
+        std::size_t corners = 0;
+        for (std::string tok; tokens >> tok;) ++corners;
+        if (corners >= 3) triangles += corners - 2;
+        if (triangles > max_triangles())
+          throw_input_error("{}: line {}: more than {} triangles; {}", path, line_no, max_triangles(),
+                            triangle_limit_text());
+      }
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
   std::string line;
-  std::vector<std::pair<std::size_t, std::string>> faces;  // line number, text
-  std::size_t line_no = 0, vertices = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
+  std::size_t no = 0;
+  while (read_bounded_line(in, line, kMaxMeshTextLine, path, no + 1)) {
+    ++no;
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     std::istringstream tokens(line);
     std::string keyword;
-    if (!(tokens >> keyword)) continue;
-    if (keyword == "v") {
-      std::vector<std::string> coords;
-      for (std::string tok; tokens >> tok;) coords.push_back(tok);
-      if (coords.size() < 3 || coords.size() > 4)
-        throw_input_error("{}: line {}: malformed vertex '{}' (expected x y z; truncated file?)", path, line_no, line);
-      ++vertices;
-      for (const auto& c : coords) {
-        char* end = nullptr;
-        const double x = std::strtod(c.c_str(), &end);
-        if (end == c.c_str() || *end != '\0')
-          throw_input_error("{}: line {}: vertex {} has a malformed coordinate '{}'", path, line_no, vertices, c);
-        if (!std::isfinite(x))
-          throw_input_error("{}: line {}: vertex {} is not finite ('{}')", path, line_no, vertices, c);
-      }
-    } else if (keyword == "f") {
-      faces.emplace_back(line_no, line.substr(line.find('f') + 1));
-    }
-  }
-  for (const auto& [no, text] : faces) {
-    std::istringstream tokens(text);
+    if (!(tokens >> keyword) || keyword != "f") continue;
     std::size_t corners = 0;
     for (std::string tok; tokens >> tok; ++corners) {
       char* end = nullptr;
@@ -242,7 +265,9 @@ Mesh import_mesh(const std::string& path, LengthUnit unit) {
       importer.GetExtensionList(list);
       return list;
     }());
+  // The size limit (geometry/input_limits.h) before assimp allocates anything.
   if (ext == ".obj") lint_obj(path);
+  else prescan_mesh_file(path, ext);
   // Remove points and lines up front so that they do not count as faces.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   note_input_file(path);  // its content hash joins a checkpoint's fingerprint (core/checkpoint.h)
@@ -256,6 +281,12 @@ Mesh import_mesh(const std::string& path, LengthUnit unit) {
   }
   if (scene->mRootNode == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw_input_error("{}: cannot read mesh: the file is incomplete (no node graph)", path);
+
+  // Formats without a count pre-scan were bounded by their file size; count what assimp built.
+  std::uint64_t faces = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) faces += scene->mMeshes[m]->mNumFaces;
+  if (faces > max_triangles())
+    throw_input_error("{}: the mesh holds {} faces; {}", path, faces, triangle_limit_text());
 
   ImportState st{path, scene, metres_per_unit(unit), {}, {}, 0};
   walk(st, scene->mRootNode, aiMatrix4x4());

@@ -47,7 +47,9 @@ inline constexpr double kMaxCoordinate_m = 50.0;
 // Read a mesh file. Throws InputError (file named) for a missing or empty file, an extension
 // assimp cannot read, a malformed or truncated file (assimp's message included), no triangles,
 // a NaN/Inf coordinate (vertex index and part named), a triangle index out of range, or a size
-// outside the limits above (the message suggests the other --units). Inverted normals and
+// outside the limits above (the message suggests the other --units), or more triangles than
+// max_triangles() allows (geometry/input_limits.h: checked from the header or a streaming count
+// before assimp reads the file; the message names --max-triangles). Inverted normals and
 // non-manifold edges are accepted: the tracer treats every surface as two-sided (it orients the
 // normal against the incoming ray), and a vane welded to a wall is legitimately non-manifold;
 // `stray baffle inspect` reports open and non-manifold edge counts.

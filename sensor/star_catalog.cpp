@@ -10,9 +10,25 @@
 #include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/units.h"
+#include "geometry/input_limits.h"
 
 namespace stray::sensor {
 namespace {
+
+std::atomic<std::uint64_t> g_max_stars{kDefaultMaxStars};
+
+bool next_line(std::istream& in, std::string& text, int& line, const std::filesystem::path& path) {
+  if (!geometry::read_bounded_line(in, text, kMaxCatalogLine, path.string(), static_cast<std::size_t>(line) + 1))
+    return false;
+  ++line;
+  return true;
+}
+
+void check_star_count(const std::filesystem::path& path, int line, std::size_t stars) {
+  if (stars >= max_stars())
+    throw_input_error("{}: line {}: more than {} stars; the limit is {} stars (raise it with --max-stars N)",
+                      path.string(), line, max_stars(), max_stars());
+}
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
@@ -60,8 +76,7 @@ std::vector<Star> read_xplanet_bsc(std::istream& in, const std::filesystem::path
   std::vector<Star> stars;
   std::string text;
   int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
+  while (next_line(in, text, line, path)) {
     const std::string t = trim(text);
     if (t.empty() || t[0] == '#') continue;
     // Three numbers, then an optional quoted name.
@@ -88,6 +103,7 @@ std::vector<Star> read_xplanet_bsc(std::istream& in, const std::filesystem::path
     if (!v) throw_input_error("{}: line {}: magnitude '{}' is not a number", path.string(), line, fields[2]);
     if (!(*ra_h >= 0 && *ra_h <= 24)) throw_input_error("{}: line {}: right ascension {} h outside [0, 24]", path.string(), line, *ra_h);
     check_star(path, line, *ra_h * 15, *dec, *v);
+    check_star_count(path, line, stars.size());
     stars.push_back({deg_to_rad(*ra_h * 15), deg_to_rad(*dec), *v, name});
   }
   if (stars.empty()) throw_input_error("{}: no stars in the catalogue", path.string());
@@ -115,8 +131,7 @@ std::vector<Star> read_star_csv(std::istream& in, const std::filesystem::path& p
   std::string text;
   int line = 0;
   std::vector<std::string> header;
-  while (header.empty() && std::getline(in, text)) {
-    ++line;
+  while (header.empty() && next_line(in, text, line, path)) {
     if (trim(text).empty() || trim(text)[0] == '#') continue;
     header = split(text);
   }
@@ -136,8 +151,7 @@ std::vector<Star> read_star_csv(std::istream& in, const std::filesystem::path& p
                       path.string(), line);
   const std::size_t needed = static_cast<std::size_t>(std::max({ra, dec, v}));
   std::vector<Star> stars;
-  while (std::getline(in, text)) {
-    ++line;
+  while (next_line(in, text, line, path)) {
     if (trim(text).empty() || trim(text)[0] == '#') continue;
     const auto f = split(text);
     if (f.size() <= needed) throw_input_error("{}: line {}: {} fields, expected at least {}", path.string(), line, f.size(), needed + 1);
@@ -147,12 +161,16 @@ std::vector<Star> read_star_csv(std::istream& in, const std::filesystem::path& p
     if (!d) throw_input_error("{}: line {}: Dec '{}' is not a number", path.string(), line, f[static_cast<std::size_t>(dec)]);
     if (!m) throw_input_error("{}: line {}: V '{}' is not a number", path.string(), line, f[static_cast<std::size_t>(v)]);
     check_star(path, line, *r * ra_scale, *d, *m);
+    check_star_count(path, line, stars.size());
     stars.push_back({deg_to_rad(*r * ra_scale), deg_to_rad(*d), *m,
                      name_col >= 0 && static_cast<std::size_t>(name_col) < f.size() ? f[static_cast<std::size_t>(name_col)] : ""});
   }
   if (stars.empty()) throw_input_error("{}: no stars in the catalogue", path.string());
   return stars;
 }
+
+std::uint64_t max_stars() { return g_max_stars.load(std::memory_order_relaxed); }
+void set_max_stars(std::uint64_t n) { g_max_stars.store(n < 1 ? 1 : n, std::memory_order_relaxed); }
 
 std::vector<Star> read_star_catalog(const std::filesystem::path& path) {
   return lower(path.extension().string()) == ".csv" ? read_star_csv(path) : read_xplanet_bsc(path);

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "albedo/grid_limits.h"
 #include "albedo/toms_grid.h"
 #include "core/error.h"
 
@@ -36,11 +37,19 @@ TEST(TomsReaderRegression, DotAsANumberIsAnInputError) {
 }
 
 TEST(TomsReaderRegression, HugeAnnouncedGridOverAShortFileFailsWithoutAllocating) {
-  // 36000 × 18000 cells (5 GB of doubles) announced, no data: "file ends early" at line 4.
-  const std::string e = refusal(
+  // 36000 × 18000 cells (5 GB of doubles) announced, no data. With the default cell limit (1e8,
+  // albedo/grid_limits.h) the header is refused at line 3, naming --max-grid-cells; with the limit
+  // raised, "file ends early" at line 4, still without allocating the announced size.
+  const std::string header =
       " t\n Longitudes:  36000 bins centered on 179.995 W to 179.995 E  (0.01 degree steps)\n"
-      " Latitudes :  18000 bins centered on 89.995 S to 89.995 N  (0.01 degree steps)\n");
-  EXPECT_NE(e.find("f.txt: line 4: file ends early"), std::string::npos) << e;
+      " Latitudes :  18000 bins centered on 89.995 S to 89.995 N  (0.01 degree steps)\n";
+  const std::string e = refusal(header);
+  EXPECT_NE(e.find("f.txt: line 3: the header announces 36000 × 18000 = 648000000 cells"), std::string::npos) << e;
+  EXPECT_NE(e.find("--max-grid-cells"), std::string::npos) << e;
+  set_max_grid_cells(1'000'000'000);
+  const std::string raised = refusal(header);
+  set_max_grid_cells(kDefaultMaxGridCells);
+  EXPECT_NE(raised.find("f.txt: line 4: file ends early"), std::string::npos) << raised;
 }
 
 TEST(TomsReaderRegression, OverlongTrailerNumberIsAnInputError) {
