@@ -355,7 +355,10 @@ const CheckpointEntry* CheckpointedRun::resumed() const {
   const std::lock_guard lock(g_mutex);
   if (index_ < 0 || !g_session || !g_session->resumed) return nullptr;
   const auto& saved = g_session->resumed->entries;
-  return static_cast<std::size_t>(index_) < saved.size() ? &saved[index_] : nullptr;
+  if (static_cast<std::size_t>(index_) >= saved.size()) return nullptr;
+  const CheckpointEntry& e = saved[index_];
+  // A run that was started but stopped before its first chunk was saved: nothing to restore.
+  return e.complete || e.blocks_done > 0 ? &e : nullptr;
 }
 
 void CheckpointedRun::save(CheckpointEntry state) const {

@@ -4,7 +4,8 @@
 //    uninterrupted run (the timings and the thread count aside), and the same CSVs.
 //  - `stray pst` stopped by SIGINT exits 130 after writing its checkpoint; resumed, its JSON equals
 //    the uninterrupted one's; under `mpirun -np 2` too (when built with MPI). `stray sweep` (three
-//    block runs, one per variant) alike: summary.json and sweep.csv equal.
+//    block runs, one per variant) alike: summary.json and sweep.csv equal; and `stray design`
+//    stopped by SIGINT: design.json equal (timings aside).
 //  - A resume is refused with exit 2 naming what changed: an input mesh edited since, another
 //    --rays; a truncated checkpoint is refused; none of them leaves an output file.
 //  - A full disk (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail with EFBIG) while writing the
@@ -43,6 +44,7 @@ int run_and_signal(std::vector<std::string> args, double delay_s, int signal_num
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::fflush(stdout);  // or the child's freopen would print the parent's buffered lines again
   const pid_t pid = fork();
   if (pid == 0) {
     if (!freopen("/dev/null", "w", stderr) || !freopen("/dev/null", "w", stdout)) _exit(127);
@@ -114,7 +116,7 @@ TEST(Checkpoint, RunKilledAtRandomMomentsResumesToTheSameSummary) {
 TEST(Checkpoint, SweepStoppedBySigtermResumesToTheSameRanking) {
   const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
   const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "sweep.ckpt";
-  const std::vector<std::string> args{"sweep", kScenario, "--vary", "length_mm=80:120:20", "--set", "pst.rays=2000000",
+  const std::vector<std::string> args{"sweep", kScenario, "--vary", "length_mm=80:120:20", "--set", "pst.rays=1500000",
                                       "--quiet"};
   std::string words;
   for (const auto& w : args) words += " '" + w + "'";
@@ -122,7 +124,7 @@ TEST(Checkpoint, SweepStoppedBySigtermResumesToTheSameRanking) {
   ASSERT_EQ(a.code, 0) << a.err;
   std::vector<std::string> b = args;
   b.insert(b.end(), {"--out", resumed.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"});
-  EXPECT_EQ(run_and_signal(b, 1.5, SIGTERM), 143);
+  EXPECT_EQ(run_and_signal(b, 1.0, SIGTERM), 143);
   ASSERT_TRUE(fs::exists(ckpt));
   EXPECT_FALSE(fs::exists(resumed));
   const CliRun c = run_stray(words + " --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
@@ -132,6 +134,37 @@ TEST(Checkpoint, SweepStoppedBySigtermResumesToTheSameRanking) {
     for (const char* k : {"timings_s", "threads", "seconds"}) j->erase(k);
   EXPECT_EQ(ja, jb);
   EXPECT_EQ(slurp(plain / "sweep.csv"), slurp(resumed / "sweep.csv"));
+}
+
+// JSON without its timings ("seconds" at any depth).
+json without_seconds(json j) {
+  if (j.is_object()) {
+    j.erase("seconds");
+    for (auto& [k, v] : j.items()) v = without_seconds(v);
+  } else if (j.is_array()) {
+    for (auto& v : j) v = without_seconds(v);
+  }
+  return j;
+}
+
+TEST(Checkpoint, DesignStoppedBySigintResumesToTheSameDesign) {
+  const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
+  const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "design.ckpt";
+  const std::vector<std::string> args{"design",     kScenario, "--vary",           "length_mm=80:120", "--evaluations",
+                                      "5",          "--at-deg", "20",              "--set",            "pst.rays=300000",
+                                      "--quiet"};
+  std::string words;
+  for (const auto& w : args) words += " '" + w + "'";
+  const CliRun a = run_stray(words + " --out " + q(plain));
+  ASSERT_EQ(a.code, 0) << a.err;
+  std::vector<std::string> b = args;
+  b.insert(b.end(), {"--out", resumed.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"});
+  EXPECT_EQ(run_and_signal(b, 2.0, SIGINT), 130);
+  ASSERT_TRUE(fs::exists(ckpt));
+  const CliRun c = run_stray(words + " --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(without_seconds(json::parse(slurp(plain / "design.json"))),
+            without_seconds(json::parse(slurp(resumed / "design.json"))));
 }
 
 class CheckpointPst : public ::testing::Test {

@@ -97,7 +97,8 @@ struct Session {
     s.version = "test";
     return s;
   }
-  // A command that reads the input and makes two block runs, saving `values` in each.
+  // A command that reads the input and makes two block runs, saving `values` in each, and starts
+  // a third that is stopped before its first chunk is saved.
   void first_run() const {
     begin_checkpoints(settings(false));
     note_input_file(input);
@@ -107,7 +108,10 @@ struct Session {
       EXPECT_EQ(run.resumed(), nullptr);
       run.save({static_cast<std::uint64_t>(10 + k), k == 0, {1, 1}, {0.25 * k}});
     }
-    end_checkpoints();
+    const CheckpointedRun stopped;
+    EXPECT_TRUE(stopped.active());
+    ASSERT_TRUE(write_checkpoint_on_stop());
+    abandon_checkpoints();
   }
   ~Session() { abandon_checkpoints(); }
 };
@@ -130,8 +134,10 @@ TEST(CheckpointSession, AResumeGetsTheEntriesBackInTheOrderOfTheRuns) {
     EXPECT_EQ(run.resumed()->complete, k == 0);
     EXPECT_EQ(run.resumed()->values, std::vector<double>{0.25 * k});
   }
-  const CheckpointedRun third;  // a run the checkpoint does not hold starts afresh
+  const CheckpointedRun third;  // stopped before its first chunk: starts afresh
   EXPECT_EQ(third.resumed(), nullptr);
+  const CheckpointedRun fourth;  // a run the checkpoint does not hold starts afresh
+  EXPECT_EQ(fourth.resumed(), nullptr);
   EXPECT_NO_THROW(end_checkpoints());
 }
 
