@@ -138,10 +138,7 @@ void run_pst_map(const RenderOptions& o, const GlobalOptions& global) {
   const geometry::FocalMask mask = nslit_mask(o, f_m);
 
   // Automatic size: the slit pattern with a 25 % margin, or the direct spot −f·tanθ with the same.
-  const auto b = mask.bounds_m();
-  const double slit_extent_m = 2 * std::max({std::abs(b[0]), std::abs(b[1]), std::abs(b[2]), std::abs(b[3])});
-  const double width_m =
-      o.size_mm > 0 ? o.size_mm * kMmToM : 1.25 * std::max(slit_extent_m, 2 * f_m * std::tan(deg_to_rad(theta)));
+  const double width_m = o.size_mm > 0 ? o.size_mm * kMmToM : study::default_map_width_m(mask, f_m, deg_to_rad(theta));
 
   const geometry::Mesh mesh = geometry::import_mesh(o.baffle, geometry::parse_length_unit(o.units, "--units"));
   const double r_m = o.aperture_radius_mm * kMmToM;
@@ -221,9 +218,7 @@ void run_scenario_map(const RenderOptions& o, const GlobalOptions& global) {
   const double phi_deg = o.elevation_deg.value_or(setup.elevations_deg.front());
   const bool sun = o.source == "sun";
   const double f_m = setup.focal_length_m;
-  const auto b = setup.focal_mask.bounds_m();
-  const double extent_m = 2 * std::max({std::abs(b[0]), std::abs(b[1]), std::abs(b[2]), std::abs(b[3])});
-  const double width_m = o.size_mm > 0 ? o.size_mm * kMmToM : 1.25 * extent_m;
+  const double width_m = o.size_mm > 0 ? o.size_mm * kMmToM : study::default_map_width_m(setup.focal_mask, f_m);
   raytrace::FocalMapSpec spec;
   spec.cols = spec.rows = o.pixels;
   spec.width_m = spec.height_m = width_m;

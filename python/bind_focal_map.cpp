@@ -37,15 +37,11 @@ FocalMap focal_map(const py::object& scenario, std::optional<double> altitude_km
   if (theta_deg && !(std::isfinite(*theta_deg) && *theta_deg >= 0 && *theta_deg < 90))
     throw_input_error("--theta-deg {}: off-axis angle must be in [0°, 90°) (the source must face the entrance)", *theta_deg);
   const study::RunSetup setup = study::setup_run(scenario_arg(scenario), false, seed);
-  // The map's size: as `stray render`, the mask with a 25 % margin (and the direct spot of a
-  // collimated source).
-  const double f_m = setup.focal_length_m;
-  const auto b = setup.focal_mask.bounds_m();
-  double extent_m = 2 * std::max({std::abs(b[0]), std::abs(b[1]), std::abs(b[2]), std::abs(b[3])});
-  if (theta_deg) extent_m = std::max(extent_m, 2 * f_m * std::tan(deg_to_rad(*theta_deg)));
   raytrace::FocalMapSpec spec;
   spec.cols = spec.rows = pixels;
-  spec.width_m = spec.height_m = size_mm ? *size_mm * kMmToM : 1.25 * extent_m;
+  spec.width_m = spec.height_m =
+      size_mm ? *size_mm * kMmToM
+              : study::default_map_width_m(setup.focal_mask, setup.focal_length_m, theta_deg ? deg_to_rad(*theta_deg) : 0.0);
   raytrace::PstOptions options = setup.pst_options;
   options.paths_per_angle = rays;
   if (max_order) options.max_order = *max_order;

@@ -1,11 +1,20 @@
 #include "study/scenario_focal_map.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/log.h"
 #include "core/units.h"
 #include "raytrace/scene.h"
 #include "study/pst_trace.h"
 
 namespace stray::study {
+
+double default_map_width_m(const geometry::FocalMask& mask, double focal_length_m, double theta_rad) {
+  const auto b = mask.bounds_m();
+  const double extent_m = 2 * std::max({std::abs(b[0]), std::abs(b[1]), std::abs(b[2]), std::abs(b[3])});
+  return 1.25 * std::max(extent_m, 2 * focal_length_m * std::tan(theta_rad));
+}
 
 ScenarioFocalMap scenario_focal_map(const RunSetup& setup, double h_km, double phi_deg, MapSource which,
                                     const raytrace::PstOptions& options, const raytrace::FocalMapSpec& spec) {

@@ -7,6 +7,7 @@
 // (raytrace::estimate_focal_map_mixture), each pixel in W/m². An unlit case gives a zero map.
 #include "albedo/albedo_scene.h"
 #include "albedo/earth_source.h"
+#include "geometry/focal_mask.h"
 #include "raytrace/focal_map.h"
 #include "study/run_setup.h"
 
@@ -20,6 +21,10 @@ struct ScenarioFocalMap {
   albedo::SunView sun_seen;    // where the Sun is, for either source
   double cell_step_rad = 0;    // the Earth cells' grid step
 };
+
+// The map's width when none is given (`stray render`, the Python module's focal_map): the focal
+// mask with a 25 % margin, or with a collimated source at θ its direct spot −f·tanθ with the same.
+double default_map_width_m(const geometry::FocalMask& mask, double focal_length_m, double theta_rad = 0.0);
 
 // `options` gives the paths, max order and seed; `spec` the map's pixels and extent.
 ScenarioFocalMap scenario_focal_map(const RunSetup& setup, double altitude_km, double elevation_deg, MapSource which,

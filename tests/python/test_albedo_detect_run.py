@@ -20,8 +20,13 @@ def cli_summary(cli, fast_scenario, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def py_summary(fast_scenario):
-    return stray.run(fast_scenario, seed=4)
+def py_summary(fast_scenario, tmp_path_factory):
+    out = tmp_path_factory.mktemp("pyrun") / "out"
+    summary = stray.run(fast_scenario, seed=4, out=str(out))
+    # out= writes the run's files; its summary.json is the dict returned.
+    assert json.loads((out / "summary.json").read_text()) == summary
+    assert (out / "report.html").exists() and (out / "pst_exit.csv").exists()
+    return summary
 
 
 def test_run_summary_equals_cli(cli_summary, py_summary):
@@ -73,3 +78,18 @@ def test_focal_map_shape_extent_and_calibration(fast_scenario):
     assert e.mean() == pytest.approx(m.mean_w_m2, rel=1e-6)
     c = stray.focal_map(fast_scenario, theta_deg=10, rays=20000, pixels=32)
     assert c.irradiance_w_m2.max() > 0 and "collimated" in c.source
+
+
+def test_focal_map_equals_cli_render(cli_json, fast_scenario, tmp_path):
+    # The Earth map of the scenario's first albedo case, at the CLI's default size (the focal mask
+    # with a 25 % margin): the same powers and mean irradiance as `stray render --scenario --json`.
+    cli = cli_json("render", "--scenario", fast_scenario, "--rays", 20000, "--pixels", 32, "--seed", 2,
+                   "--out", tmp_path / "earth.png")
+    m = stray.focal_map(fast_scenario, rays=20000, pixels=32, seed=2)
+    assert (cli["altitude_km"], cli["elevation_deg"]) == (500, 25)
+    assert m.direct_power_w == cli["direct_power_w"]
+    assert m.scattered_power_w == cli["scattered_power_w"]
+    assert m.mean_w_m2 == cli["map_mean_irradiance_w_m2"]
+    assert m.mean_err_w_m2 == cli["map_mean_irradiance_err_w_m2"]
+    assert m.mean_w_m2 > 0
+    assert m.integral_w == pytest.approx(cli["map"]["integral_w"], rel=1e-6)
