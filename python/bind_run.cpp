@@ -8,6 +8,7 @@
 
 #include <oneapi/tbb/global_control.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "core/error.h"
 #include "core/interrupt.h"
@@ -28,13 +29,13 @@ void bind_run(py::module_& m) {
   options.disable_function_signatures();
   m.def(
       "run",
-      [](const py::object& scenario, bool quick, const std::optional<std::string>& out, std::uint64_t seed,
+      [](const py::object& scenario, bool quick, const std::optional<std::filesystem::path>& out, std::uint64_t seed,
          std::optional<int> threads) {
         namespace fs = std::filesystem;
         using Clock = std::chrono::steady_clock;
         const auto t_setup = Clock::now();
         if (out && out->empty()) throw_input_error("--out: empty folder name");
-        if (out && fs::exists(*out) && !fs::is_directory(*out)) throw_input_error("--out {}: exists and is not a folder", *out);
+        if (out && fs::exists(*out) && !fs::is_directory(*out)) throw_input_error("--out {}: exists and is not a folder", out->string());
         const study::RunSetup setup = study::setup_run(scenario_arg(scenario), quick, seed);
         study::RunMeta meta;
         meta.version = kVersion;

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "core/units.h"
 #include "geometry/baffle_builder.h"
@@ -68,8 +69,8 @@ void bind_scenario(py::module_& m) {
         return std::make_pair(std::vector<double>(lo, lo + 3), std::vector<double>(hi, hi + 3));
       }, "Bounding box ((x, y, z) low, (x, y, z) high) in mm.")
       .def(
-          "export", [](const Baffle& b, const std::string& path, const std::string& units) {
-            geometry::export_mesh(b.mesh, path, geometry::parse_length_unit(units, "units"));
+          "export", [](const Baffle& b, const std::filesystem::path& path, const std::string& units) {
+            geometry::export_mesh(b.mesh, path.string(), geometry::parse_length_unit(units, "units"));
           },
           py::arg("path"), py::arg("units") = "mm", "Write the mesh (format by extension, as `stray baffle generate --out`), lengths in units 'mm' or 'm'.")
       .def("__repr__", [](const Baffle& b) {
@@ -93,8 +94,8 @@ void bind_scenario(py::module_& m) {
       "`stray baffle generate --help`).");
   m.def(
       "import_baffle",
-      [](const std::string& path, const std::string& units) {
-        return Baffle{geometry::import_mesh(path, geometry::parse_length_unit(units, "units")), path};
+      [](const std::filesystem::path& path, const std::string& units) {
+        return Baffle{geometry::import_mesh(path.string(), geometry::parse_length_unit(units, "units")), path.string()};
       },
       py::arg("path"), py::arg("units") = "mm", "A baffle mesh file (any format assimp reads), lengths in units 'mm' or 'm'.");
 }

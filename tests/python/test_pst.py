@@ -87,3 +87,34 @@ def test_scenario_from_dict_and_baffle(fast_scenario):
     assert stray.pst(fast_scenario, baffle=tube, angles_deg="10:30:10").pst.tolist() == from_file.pst.tolist()
     darker = stray.pst(fast_scenario, angles_deg="30", materials=["*=lambertian:0.01"])
     assert darker.scattered[0] < from_file.scattered[2]
+
+
+def test_gil_released_while_tracing(fast_scenario):
+    # A pst on another thread leaves this thread free to run Python the whole time: were the GIL
+    # held while tracing, the loop below could not advance until the trace ended.
+    import threading
+    done = []
+    worker = threading.Thread(target=lambda: done.append(
+        stray.pst(fast_scenario, rays=50000, angles_deg="0:90:10", method="forward", threads=1)))
+    worker.start()
+    ticks = 0
+    while worker.is_alive():
+        ticks += 1
+    worker.join()
+    assert done and len(done[0]) == 10
+    assert ticks > 10000
+
+
+def test_baffle_export_import_round_trip(tmp_path, fast_scenario):
+    # A generated baffle written to OBJ (mm) and read back has the same parts and triangles, and
+    # traces (the text round trip moves vertices by rounding only, so the PST agrees to 1 %).
+    tube = stray.generate_baffle("tube", {"radius_mm": 28.0, "length_mm": 100.0})
+    tube.export(tmp_path / "tube.obj")
+    back = stray.import_baffle(tmp_path / "tube.obj")
+    assert (back.parts, back.triangles) == (tube.parts, tube.triangles)
+    assert back.source.endswith("tube.obj")
+    a = stray.pst(fast_scenario, baffle=tube, angles_deg="30", rays=4096)
+    b = stray.pst(fast_scenario, baffle=back, angles_deg="30", rays=4096)
+    assert b.pst[0] == pytest.approx(a.pst[0], rel=0.01)
+    with pytest.raises(stray.InputError):
+        stray.import_baffle(tmp_path / "missing.obj")
