@@ -34,10 +34,12 @@ def test_sigint_raises_keyboard_interrupt_within_a_second(fast_scenario):
     assert p.poll() is None, "the long trace ended before the signal"
     start = time.monotonic()
     p.send_signal(signal.SIGINT)
+    # KeyboardInterrupt within a second of the signal (the module checks every 100 ms and the
+    # library stops within a block of paths) ...
+    assert p.stdout.readline().strip() == "interrupted"
+    assert time.monotonic() - start < 1.0
+    # ... and the process, after a short second trace, ends within a couple of seconds.
     out, err = p.communicate(timeout=20)
+    assert time.monotonic() - start < 3.0
     assert p.returncode == 7, (out, err)
-    lines = out.split()
-    assert "interrupted" in lines and "finished" not in lines
-    assert "after 2" in out
-    # The interruption plus the short second trace (about 0.1 s) end within two seconds.
-    assert time.monotonic() - start < 2.0
+    assert "finished" not in out and "after 2" in out
