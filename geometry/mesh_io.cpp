@@ -61,6 +61,7 @@ struct ImportState {
   Mesh mesh;
   std::map<std::string, std::size_t> part_index;
   std::size_t unnamed = 0;
+  std::uint64_t triangles = 0;  // faces added so far, instances included
 };
 
 void add_mesh(ImportState& st, const aiNode* node, unsigned mesh_id, const aiMatrix4x4& world_from_mesh) {
@@ -72,6 +73,11 @@ void add_mesh(ImportState& st, const aiNode* node, unsigned mesh_id, const aiMat
   if (name.empty()) name = material_name(st.scene, am);
   if (name.empty()) name = "part_" + std::to_string(++st.unnamed);
 
+  // Instanced meshes count once per instance (the node graph may repeat a mesh many times).
+  st.triangles += am->mNumFaces;
+  if (st.triangles > max_triangles())
+    throw_input_error("{}: the node graph instances more than {} triangles; {}", st.path, max_triangles(),
+                      triangle_limit_text());
   auto [it, inserted] = st.part_index.emplace(name, st.mesh.parts.size());
   if (inserted) st.mesh.parts.push_back(Part{name, {}, {}});
   Part& part = st.mesh.parts[it->second];
@@ -288,7 +294,7 @@ Mesh import_mesh(const std::string& path, LengthUnit unit) {
   if (faces > max_triangles())
     throw_input_error("{}: the mesh holds {} faces; {}", path, faces, triangle_limit_text());
 
-  ImportState st{path, scene, metres_per_unit(unit), {}, {}, 0};
+  ImportState st{path, scene, metres_per_unit(unit), {}, {}, 0, 0};
   walk(st, scene->mRootNode, aiMatrix4x4());
   std::erase_if(st.mesh.parts, [](const Part& p) { return p.triangles.empty(); });
   if (st.mesh.vertex_count() == 0) throw_input_error("{}: the mesh has no vertices", path);
