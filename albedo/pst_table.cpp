@@ -8,6 +8,7 @@
 
 #include "core/checkpoint.h"
 #include "core/error.h"
+#include "geometry/input_limits.h"
 #include "core/units.h"
 
 namespace stray::albedo {
@@ -40,7 +41,9 @@ PstTable PstTable::read_csv(const std::string& path) {
   if (!in) throw_input_error("{}: cannot open the PST file", path);
   std::string line;
   int line_no = 0;
-  if (!std::getline(in, line)) throw_input_error("{}: line 1: empty PST file", path);
+  // Bounded (issue 18): a line of at most 64 KiB, at most kMaxPstRows rows (docs/cli.md "Size limits").
+  constexpr std::size_t kMaxPstLine = 65536, kMaxPstRows = 10'000'000;
+  if (!geometry::read_bounded_line(in, line, kMaxPstLine, path, 1)) throw_input_error("{}: line 1: empty PST file", path);
   ++line_no;
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
   const auto header = split_csv(line);
@@ -48,10 +51,12 @@ PstTable PstTable::read_csv(const std::string& path) {
   if (header.size() < expected.size() || !std::equal(expected.begin(), expected.end(), header.begin()))
     throw_input_error("{}: line 1: the header must start with theta_deg,psi_deg,pst,pst_err (the CSV of stray pst)", path);
   std::vector<PstSample> samples;
-  while (std::getline(in, line)) {
+  while (geometry::read_bounded_line(in, line, kMaxPstLine, path, static_cast<std::size_t>(line_no) + 1)) {
     ++line_no;
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
     if (line.empty()) continue;
+    if (samples.size() >= kMaxPstRows)
+      throw_input_error("{}: line {}: more than {} PST rows (the limit of a PST file)", path, line_no, kMaxPstRows);
     const auto f = split_csv(line);
     if (f.size() != header.size())
       throw_input_error("{}: line {}: {} fields, the header has {}", path, line_no, f.size(), header.size());

@@ -87,6 +87,12 @@ std::string decode_text(std::string_view bytes) {
 
 std::string read_text_file(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file)) throw_input_error("{}: file not found", file.string());
+  // Bounded (issue 18): a lens file or catalogue is kilobytes; a larger file is not one.
+  constexpr std::uintmax_t kMaxTextFileBytes = 64u << 20;
+  std::error_code size_error;
+  if (const auto size = std::filesystem::file_size(file, size_error); !size_error && size > kMaxTextFileBytes)
+    throw_input_error("{}: {} bytes, more than the {} MiB a lens or glass file may hold", file.string(), size,
+                      kMaxTextFileBytes >> 20);
   note_input_file(file);
   std::ifstream in(file, std::ios::binary);
   std::ostringstream bytes;

@@ -13,6 +13,7 @@
 
 #include "core/checkpoint.h"
 #include "core/error.h"
+#include "geometry/input_limits.h"
 #include "core/units.h"
 #include "optics/glass_catalog.h"
 #include "raytrace/particle_scatter.h"
@@ -65,8 +66,12 @@ RadialLobe LensScatter::read_table(std::istream& in, const std::string& file) {
   int line_no = 0;
   bool angle = false, header = false;
   std::vector<double> r, h;
-  while (std::getline(in, line)) {
+  // Bounded (issue 18): lines of at most 4 KiB, at most 1e6 rows (docs/cli.md "Size limits").
+  constexpr std::size_t kMaxTableLine = 4096, kMaxTableRows = 1'000'000;
+  while (geometry::read_bounded_line(in, line, kMaxTableLine, file, static_cast<std::size_t>(line_no) + 1)) {
     ++line_no;
+    if (r.size() >= kMaxTableRows)
+      throw_input_error("{}:{}: more than {} rows (the limit of a lens scatter table)", file, line_no, kMaxTableRows);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const auto first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;

@@ -1,5 +1,5 @@
 // Hostile sizes (issue 18): an input announcing or holding far more than a star sensor needs
-// (1e8 triangles, 6.5e8 grid cells, a 4 GiB line, 1e12 rays, 1e9 orbit samples) is refused up
+// (1e8 triangles, 6.5e8 grid cells, a 4 GiB line or lens file, 1e12 rays, 1e9 orbit samples) is refused up
 // front with exit 2 and the limit named (flag or key), no output file and no temporary left, and
 // the refusing process stays small: its own peak RSS (wait4, tests/cli/measured_run.h) below
 // 300 MB, where reading such a file would take gigabytes. The files are made cheaply: a binary STL
@@ -160,6 +160,20 @@ std::vector<Hostile> rows() {
        {"stars.csv", "line 1002", "more than 1000 stars", "--max-stars"}, ""},
       {"CatalogSparse4GiBLine", [](const fs::path& d) { write_sparse(d / "huge.bsc", k4GiB); },
        "starmap scan --catalog {dir}/huge.bsc --json", {"huge.bsc", "line 1", "longer than 65536 characters"}, ""},
+      // --- the small text inputs: a PST curve, a lens file, a lens scatter table ---
+      {"PstCurveSparse4GiBLine", [](const fs::path& d) { write_sparse(d / "huge_pst.csv", k4GiB); },
+       "albedo --uniform 0.3 --altitude-km 500 --elevation-deg 30 --step-deg 2 --pst {dir}/huge_pst.csv --json",
+       {"huge_pst.csv", "line 1", "longer than 65536 characters"}, ""},
+      {"LensFileSparse4GiB", [](const fs::path& d) { write_sparse(d / "huge.zmx", k4GiB); },
+       "optics inspect {dir}/huge.zmx --json", {"huge.zmx", "4294967296 bytes", "64 MiB"}, ""},
+      {"LensScatterTableSparse4GiBLine",
+       [](const fs::path& d) {
+         write_sparse(d / "huge_bsdf.csv", k4GiB);
+         write_text(d / "tube.obj", tube_obj(16));
+       },
+       "pst --baffle {dir}/tube.obj --material '*=absorber' --angles 0 --receiver focal --lens-scatter "
+       "table:{dir}/huge_bsdf.csv --rays 100 --out {dir}/pst.csv",
+       {"huge_bsdf.csv", "1", "longer than 4096 characters"}, "pst.csv"},
       // --- counts ---
       {"PstRays1e12", [](const fs::path& d) { write_text(d / "tube.obj", tube_obj(16)); },
        "pst --baffle {dir}/tube.obj --material '*=absorber' --angles 0 --rays 1e12 --out {dir}/pst.csv",
