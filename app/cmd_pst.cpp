@@ -27,6 +27,7 @@
 #include "raytrace/pst_problem.h"
 #include "raytrace/scene.h"
 #include "study/lens_setup.h"
+#include "study/pst_baffle_mode.h"
 #include "study/pst_output.h"
 #include "study/pst_trace.h"
 #include "study/range_parse.h"
@@ -37,25 +38,22 @@ namespace stray::app {
 namespace {
 
 // Defaults of the optics (sensor frame: exit aperture = disk in z = 0, focal plane z = −f).
-constexpr double kDefaultApertureRadiusMm = 28.0;  // the 56 mm clear aperture of the design case
-constexpr double kDefaultFocalLengthMm = 100.0;    // our choice; the design paper gives none
-constexpr double kFieldXDeg = 3.0, kFieldYDeg = 6.0;  // field rectangle (--mask none): 3° scan × 6° along the slits
-constexpr double kSlitLengthDeg = 6.0, kSlitSpacingDeg = 3.0, kSlitSolidAngleDeg2 = 0.54;  // docs/model.md §4
 
 struct PstOptionsCli {
   std::string baffle, scenario, angles, out, plot, units = "mm";
   double azimuth_deg = 0.0;
   std::vector<std::string> materials;
   CheckpointFlags checkpoint;
-  std::string receiver = "exit", mask = "none", method = "forward";
-  double aperture_radius_mm = kDefaultApertureRadiusMm;
-  double focal_length_mm = kDefaultFocalLengthMm;
+  // The defaults of the --baffle mode (study/pst_baffle_mode.h).
+  std::string receiver = "exit", mask = "none", method = study::kPstMethod;
+  double aperture_radius_mm = study::kPstApertureRadiusMm;
+  double focal_length_mm = study::kPstFocalLengthMm;
   double slit_width_deg = 0.0;  // 0: from B = 0.54 deg²
-  std::uint64_t rays = 100'000;
+  std::uint64_t rays = study::kPstRays;
   double target_rel_err = 0.0;  // 0: none
   double bin_deg = 0.0, bin_psi_deg = 0.0;  // adjoint-binned bin widths (0: the defaults)
-  int max_order = 6;
-  int max_ghost_order = 2;
+  int max_order = study::kPstMaxOrder;
+  int max_ghost_order = study::kPstMaxGhostOrder;
   bool json = false;
   std::optional<double> field_edge_deg, exclusion_deg;  // --plot markers (field edge default: from the field)
   LensFlags lens;  // --lens and its placement
@@ -105,13 +103,6 @@ raytrace::Receiver make_receiver(const std::string& kind, const std::string& mas
   return raytrace::Receiver::focal_plane(r_m, focal_length_mm * kMmToM, mask);
 }
 
-void check_optics(double aperture_radius_mm, double focal_length_mm) {
-  if (!(aperture_radius_mm > 0 && std::isfinite(aperture_radius_mm)))
-    throw_input_error("--aperture-radius-mm: must be positive and finite (got {})", aperture_radius_mm);
-  if (!(focal_length_mm > 0 && std::isfinite(focal_length_mm)))
-    throw_input_error("--focal-length-mm: must be positive and finite (got {})", focal_length_mm);
-}
-
 // --baffle FILE: every input from the flags and their defaults.
 PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const char*)>& given) {
   PstJob job;
@@ -131,7 +122,7 @@ PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const cha
   if (o.materials.empty())
     throw_input_error("--material: no material rule given; map every part, e.g. --material '*=lambertian:0.04'");
   for (const auto& m : o.materials) job.rules.push_back(raytrace::parse_material_rule(m, "--material"));
-  check_optics(o.aperture_radius_mm, o.focal_length_mm);
+  study::check_pst_optics(o.aperture_radius_mm, o.focal_length_mm);
   if (!o.lens.lens.empty()) {
     if (o.receiver != "focal") throw_input_error("--lens {}: a traced lens needs --receiver focal", o.lens.lens);
     if (given("--focal-length-mm"))
@@ -142,22 +133,8 @@ PstJob job_from_flags(const PstOptionsCli& o, const std::function<bool(const cha
     refuse_lens_flags_without_lens(given, o.receiver == "focal" && given("--lens-scatter"));
   }
   const double f_m = job.focal_length_mm * kMmToM;
-  const geometry::FocalMask rectangle = geometry::FocalMask::rectangle(
-      f_m * std::tan(deg_to_rad(kFieldXDeg / 2)), f_m * std::tan(deg_to_rad(kFieldYDeg / 2)));
-  geometry::FocalMask mask = rectangle;
-  if (o.mask == "nslit" && o.receiver == "focal") {
-    geometry::NSlitShape shape;
-    shape.length_rad = deg_to_rad(kSlitLengthDeg);
-    shape.spacing_rad = deg_to_rad(kSlitSpacingDeg);
-    if (o.slit_width_deg != 0.0 && !(o.slit_width_deg > 0.0 && o.slit_width_deg < kSlitSpacingDeg))
-      throw_input_error("--slit-width-deg {}: the N-slit width must be positive and below the slit spacing {} deg",
-                        o.slit_width_deg, kSlitSpacingDeg);
-    shape.width_rad = o.slit_width_deg > 0
-                          ? deg_to_rad(o.slit_width_deg)
-                          : geometry::nslit_width_from_solid_angle(kSlitSolidAngleDeg2 * kDegToRad * kDegToRad,
-                                                                   shape.length_rad, shape.spacing_rad);
-    mask = geometry::FocalMask::nslit(shape, f_m);
-  }
+  const geometry::FocalMask rectangle = study::pst_field_rectangle(f_m);
+  const geometry::FocalMask mask = o.receiver == "focal" ? study::pst_focal_mask(o.mask, f_m, o.slit_width_deg) : rectangle;
   job.receiver = make_receiver(o.receiver, o.mask, true, mask, o.aperture_radius_mm, job.focal_length_mm, job.lens);
   if (auto scatter = lens_scatter_option(o.lens, given, nullptr, 550e-9, {}, job.receiver.kind() == raytrace::Receiver::Kind::focal))
     job.receiver = job.receiver.with_lens_scatter(scatter);
@@ -190,7 +167,7 @@ PstJob job_from_scenario(const PstOptionsCli& o, const std::function<bool(const 
   job.max_ghost_order = given("--max-ghost-order") ? o.max_ghost_order : setup.pst_options.max_ghost_order;
   job.aperture_radius_mm = given("--aperture-radius-mm") ? o.aperture_radius_mm : scenario.number("optics.aperture_radius_mm");
   job.focal_length_mm = given("--focal-length-mm") ? o.focal_length_mm : setup.focal_length_m * kMToMm;
-  check_optics(job.aperture_radius_mm, job.focal_length_mm);
+  study::check_pst_optics(job.aperture_radius_mm, job.focal_length_mm);
   // The traced lens: --lens, or the scenario's (optics.model = "lens"), with the flags over its keys.
   const std::string lens_file = given("--lens") ? o.lens.lens : setup.lens ? setup.lens->file : std::string();
   if (!lens_file.empty() && o.receiver == "focal") {

@@ -38,7 +38,7 @@ coatings = {
 }
 
 # %% Trace one curve per coating (the same seed, so the difference is the coating's)
-curves = {name: stray.pst(scenario, materials=[rule], rays=args.rays, seed=args.seed)
+curves = {name: stray.pst(scenario, material=[rule], rays=args.rays, seed=args.seed)
           for name, rule in coatings.items()}
 
 # %% Figure: PST with 1-sigma bars, log scale

@@ -1,6 +1,7 @@
-// stray.pst(...) → stray.PstResult: the PST curve of `stray pst --scenario` (raytrace::compute_pst
-// on the problem of study/lens_setup.h trace_problem, with the scenario's set-up from
-// study::setup_run and the keyword arguments over it, as the CLI's flags).
+// stray.pst(...) → stray.PstResult: the PST curve of `stray pst` (raytrace::compute_pst on the
+// problem of study/lens_setup.h trace_problem): with baffle= and no scenario the --baffle mode and
+// its defaults (study/pst_baffle_mode.h), else the scenario's set-up from study::setup_run with the
+// keyword arguments over it, as the CLI's flags.
 #include <chrono>
 #include <optional>
 #include <string>
@@ -14,8 +15,10 @@
 #include "python/baffle.h"
 #include "python/bindings.h"
 #include "python/pst_result.h"
+#include "geometry/mesh_io.h"
 #include "raytrace/material_map.h"
 #include "study/lens_setup.h"
+#include "study/pst_baffle_mode.h"
 #include "study/pst_output.h"
 #include "study/pst_trace.h"
 #include "study/run_setup.h"
@@ -45,41 +48,119 @@ std::vector<std::string> part_names(const raytrace::PstCurve& c) {
   return names;
 }
 
-PstResult trace(const py::object& scenario, const std::string& receiver, const py::object& angles_deg,
-                const py::object& azimuth_deg, std::optional<std::uint64_t> rays, std::optional<std::string> method,
-                std::optional<int> max_order, std::optional<double> target_rel_err, const py::object& baffle,
-                const std::optional<std::vector<std::string>>& materials, std::uint64_t seed, std::optional<int> threads) {
-  if (receiver != "exit" && receiver != "focal") throw_input_error("receiver {}: exit or focal", receiver);
-  study::RunSetup setup = study::setup_run(scenario_arg(scenario), false, seed);
-  // The arguments given over the scenario's values, as `stray pst --scenario` flags.
-  if (!angles_deg.is_none()) setup.angles_deg = degrees_arg(angles_deg, "--angles");
-  for (double a : setup.angles_deg)
-    if (a < 0 || a > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", a);
-  if (!azimuth_deg.is_none()) setup.azimuths_deg = degrees_arg(azimuth_deg, "--azimuth-deg");
-  if (rays) setup.pst_options.paths_per_angle = *rays;
-  if (method) setup.method = method_arg(*method);
-  if (max_order) setup.pst_options.max_order = *max_order;
-  if (target_rel_err) setup.pst_options.target_rel_err = *target_rel_err;
-  if (materials) {
-    setup.rules.clear();
-    for (const auto& m : *materials) setup.rules.push_back(raytrace::parse_material_rule(m, "--material"));
+// material=: one rule or a sequence of rules, as --material.
+std::vector<raytrace::MaterialRule> material_arg(const py::object& material) {
+  std::vector<std::string> texts;
+  if (py::isinstance<py::str>(material)) texts.push_back(material.cast<std::string>());
+  else texts = material.cast<std::vector<std::string>>();
+  if (texts.empty())
+    throw_input_error("--material: no material rule given; map every part, e.g. --material '*=lambertian:0.04'");
+  std::vector<raytrace::MaterialRule> rules;
+  for (const auto& m : texts) rules.push_back(raytrace::parse_material_rule(m, "--material"));
+  return rules;
+}
+
+// baffle=: a stray.Baffle, or a mesh file (str or os.PathLike) read in `units`.
+geometry::Mesh baffle_arg(const py::object& baffle, const std::string& units) {
+  if (py::isinstance<Baffle>(baffle)) return baffle.cast<const Baffle&>().mesh;
+  const std::string path = py::str(py::module_::import("os").attr("fspath")(baffle)).cast<std::string>();
+  return geometry::import_mesh(path, geometry::parse_length_unit(units, "--units"));
+}
+
+struct PstArgs {
+  py::object scenario, baffle, material, angles, azimuth_deg;
+  std::optional<std::uint64_t> rays;
+  std::optional<std::string> method;
+  std::string receiver = "exit";
+  std::optional<std::string> mask;
+  std::optional<double> aperture_radius_mm, focal_length_mm, slit_width_deg;
+  std::string units = "mm";
+  std::optional<int> max_order;
+  std::optional<double> target_rel_err;
+  std::uint64_t seed = 1;
+  std::optional<int> threads;
+};
+
+// What one trace needs: the problem, the directions, the method and the options.
+struct PstCall {
+  std::optional<study::TraceProblem> traced;
+  std::vector<double> angles_deg, azimuths_deg;
+  raytrace::PstMethod method = raytrace::PstMethod::forward;
+  raytrace::PstOptions options;
+};
+
+// baffle= without a scenario: `stray pst --baffle FILE` with its defaults (study/pst_baffle_mode.h).
+PstCall baffle_mode(const PstArgs& a) {
+  PstCall c;
+  c.method = method_arg(a.method.value_or(study::kPstMethod));
+  if (a.angles.is_none()) throw_input_error("stray pst: --angles A:B:STEP is required with --baffle");
+  c.angles_deg = degrees_arg(a.angles, "--angles");
+  c.azimuths_deg = a.azimuth_deg.is_none() ? std::vector<double>{0.0} : degrees_arg(a.azimuth_deg, "--azimuth-deg");
+  if (a.material.is_none())
+    throw_input_error("--material: no material rule given; map every part, e.g. --material '*=lambertian:0.04'");
+  const std::vector<raytrace::MaterialRule> rules = material_arg(a.material);
+  const double r_mm = a.aperture_radius_mm.value_or(study::kPstApertureRadiusMm);
+  const double f_mm = a.focal_length_mm.value_or(study::kPstFocalLengthMm);
+  study::check_pst_optics(r_mm, f_mm);
+  const std::string mask = a.mask.value_or("none");
+  raytrace::Receiver receiver = raytrace::Receiver::exit_aperture(r_mm * kMmToM);
+  if (a.receiver == "exit") {
+    if (mask != "none") throw_input_error("--mask {}: a mask needs --receiver focal", mask);
+  } else {
+    receiver = raytrace::Receiver::focal_plane(r_mm * kMmToM, f_mm * kMmToM,
+                                               study::pst_focal_mask(mask, f_mm * kMmToM, a.slit_width_deg.value_or(0.0)));
   }
-  if (!baffle.is_none()) setup.mesh = baffle.cast<const Baffle&>().mesh;
-  const bool focal = receiver == "focal";
-  const study::TraceProblem traced = study::trace_problem(setup.mesh, setup.rules,
-                                                          focal ? setup.focal_receiver : setup.exit_receiver,
-                                                          focal && setup.lens ? &*setup.lens : nullptr);
-  const std::vector<raytrace::SourceDirection> directions = study::source_directions(setup.angles_deg, setup.azimuths_deg);
+  c.options.paths_per_angle = a.rays.value_or(study::kPstRays);
+  c.options.max_order = a.max_order.value_or(study::kPstMaxOrder);
+  c.options.max_ghost_order = study::kPstMaxGhostOrder;
+  c.options.target_rel_err = a.target_rel_err.value_or(0.0);
+  c.options.seed = a.seed;
+  c.traced.emplace(study::trace_problem(baffle_arg(a.baffle, a.units), rules, receiver, nullptr));
+  return c;
+}
+
+// A scenario (or the built-in default) with the arguments given over its values, as
+// `stray pst --scenario FILE` flags.
+PstCall scenario_mode(const PstArgs& a) {
+  for (const auto& [name, given] : {std::pair{"mask", a.mask.has_value()}, std::pair{"aperture_radius_mm", a.aperture_radius_mm.has_value()},
+                                    std::pair{"focal_length_mm", a.focal_length_mm.has_value()},
+                                    std::pair{"slit_width_deg", a.slit_width_deg.has_value()}})
+    if (given)
+      throw_input_error("{}=: with a scenario, set its [optics] / [focal_plane] keys instead (or give baffle= without "
+                        "a scenario)", name);
+  study::RunSetup setup = study::setup_run(scenario_arg(a.scenario), false, a.seed);
+  PstCall c;
+  c.angles_deg = a.angles.is_none() ? setup.angles_deg : degrees_arg(a.angles, "--angles");
+  c.azimuths_deg = a.azimuth_deg.is_none() ? setup.azimuths_deg : degrees_arg(a.azimuth_deg, "--azimuth-deg");
+  c.method = a.method ? method_arg(*a.method) : setup.method;
+  c.options = setup.pst_options;
+  if (a.rays) c.options.paths_per_angle = *a.rays;
+  if (a.max_order) c.options.max_order = *a.max_order;
+  if (a.target_rel_err) c.options.target_rel_err = *a.target_rel_err;
+  if (!a.material.is_none()) setup.rules = material_arg(a.material);
+  if (!a.baffle.is_none()) setup.mesh = baffle_arg(a.baffle, a.units);
+  const bool focal = a.receiver == "focal";
+  c.traced.emplace(study::trace_problem(setup.mesh, setup.rules, focal ? setup.focal_receiver : setup.exit_receiver,
+                                        focal && setup.lens ? &*setup.lens : nullptr));
+  return c;
+}
+
+PstResult trace(const PstArgs& a) {
+  if (a.receiver != "exit" && a.receiver != "focal") throw_input_error("--receiver {}: exit or focal", a.receiver);
+  const PstCall c = a.scenario.is_none() && !a.baffle.is_none() ? baffle_mode(a) : scenario_mode(a);
+  for (double angle : c.angles_deg)
+    if (angle < 0 || angle > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", angle);
+  const std::vector<raytrace::SourceDirection> directions = study::source_directions(c.angles_deg, c.azimuths_deg);
   PstResult r;
-  r.seed = seed;
+  r.seed = a.seed;
   const auto start = std::chrono::steady_clock::now();
-  r.curve = traced_call(threads, [&] {
-    return study::with_progress("pst", setup.pst_options, [&](const raytrace::PstOptions& o) {
-      return raytrace::compute_pst(traced.problem, directions, setup.method, o);
+  r.curve = traced_call(a.threads, [&] {
+    return study::with_progress("pst", c.options, [&](const raytrace::PstOptions& o) {
+      return raytrace::compute_pst(c.traced->problem, directions, c.method, o);
     });
   });
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  study::label_points(r.curve, setup.angles_deg, setup.azimuths_deg);
+  study::label_points(r.curve, c.angles_deg, c.azimuths_deg);
   return r;
 }
 
@@ -122,13 +203,12 @@ void bind_pst(py::module_& m) {
       .def_property_readonly("part_names", [](const PstResult& r) { return part_names(r.curve); },
                              "Names of the columns of by_part: the scene's parts, then lens-scatter terms.")
       .def_property_readonly("by_part", [](const PstResult& r) {
-        const std::size_t k = part_names(r.curve).size();
-        py::array_t<double> a({static_cast<py::ssize_t>(r.curve.points.size()), static_cast<py::ssize_t>(k)});
-        auto out = a.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < r.curve.points.size(); ++i)
-          for (std::size_t j = 0; j < k; ++j) out(i, j) = r.curve.points[i].by_part[j].second;
-        return a;
-      }, "Scattered PST by the part of the last scatter, shape (n, len(part_names)).")
+        py::dict parts;
+        const std::vector<std::string> names = part_names(r.curve);
+        for (std::size_t j = 0; j < names.size(); ++j)
+          parts[py::str(names[j])] = column(r.curve, [j](const PstPoint& p) { return p.by_part[j].second; });
+        return parts;
+      }, "Scattered PST by the part of the last scatter: a dict part name -> numpy array (n,), dimensionless.")
       .def_property_readonly("mechanism_names", [](const PstResult&) {
         return std::vector<std::string>(raytrace::kMechanismNames.begin(), raytrace::kMechanismNames.end());
       }, "Names of the columns of by_mechanism: direct, baffle, optics_scatter, ghost.")
@@ -156,34 +236,62 @@ void bind_pst(py::module_& m) {
                            r.curve.method, r.curve.paths_per_angle, r.seed);
       });
 
-  m.def("pst", &trace, py::arg("scenario") = py::none(), py::kw_only(), py::arg("receiver") = "exit",
-        py::arg("angles_deg") = py::none(), py::arg("azimuth_deg") = py::none(), py::arg("rays") = py::none(),
-        py::arg("method") = py::none(), py::arg("max_order") = py::none(), py::arg("target_rel_err") = py::none(),
-        py::arg("baffle") = py::none(), py::arg("materials") = py::none(), py::arg("seed") = 1,
-        py::arg("threads") = py::none(),
-        R"(pst(scenario=None, *, receiver='exit', angles_deg=None, azimuth_deg=None, rays=None, method=None,
-    max_order=None, target_rel_err=None, baffle=None, materials=None, seed=1, threads=None) -> PstResult
+  m.def(
+      "pst",
+      [](const py::object& scenario, const py::object& baffle, const py::object& material, const py::object& angles,
+         const py::object& azimuth_deg, std::optional<std::uint64_t> rays, std::optional<std::string> method,
+         const std::string& receiver, std::optional<std::string> mask, std::optional<double> aperture_radius_mm,
+         std::optional<double> focal_length_mm, std::optional<double> slit_width_deg, const std::string& units,
+         std::optional<int> max_order, std::optional<double> target_rel_err, std::uint64_t seed,
+         std::optional<int> threads) {
+        return trace(PstArgs{scenario, baffle, material, angles, azimuth_deg, rays, method, receiver, mask,
+                             aperture_radius_mm, focal_length_mm, slit_width_deg, units, max_order, target_rel_err,
+                             seed, threads});
+      },
+      py::arg("scenario") = py::none(), py::kw_only(), py::arg("baffle") = py::none(), py::arg("material") = py::none(),
+      py::arg("angles") = py::none(), py::arg("azimuth_deg") = py::none(), py::arg("rays") = py::none(),
+      py::arg("method") = py::none(), py::arg("receiver") = "exit", py::arg("mask") = py::none(),
+      py::arg("aperture_radius_mm") = py::none(), py::arg("focal_length_mm") = py::none(),
+      py::arg("slit_width_deg") = py::none(), py::arg("units") = "mm", py::arg("max_order") = py::none(),
+      py::arg("target_rel_err") = py::none(), py::arg("seed") = 1, py::arg("threads") = 0,
+      R"(pst(scenario=None, *, baffle=None, material=None, angles=None, azimuth_deg=None, rays=None,
+    method=None, receiver='exit', mask=None, aperture_radius_mm=None, focal_length_mm=None,
+    slit_width_deg=None, units='mm', max_order=None, target_rel_err=None, seed=1, threads=0) -> PstResult
 
-Point source transmittance PST(theta, psi) = E_out/E_in (dimensionless) of the scenario's baffle,
-as `stray pst --scenario FILE --json`: the same numbers for the same seed, rays and angles.
+Point source transmittance PST(theta, psi) = E_out/E_in (dimensionless), as `stray pst --json`:
+the same numbers for the same inputs and seed. Two modes, as the CLI's:
 
-scenario        None (built-in default), a TOML path, a dict of keys or a stray.Scenario.
-receiver        'exit' (the exit-aperture disk) or 'focal' (the lens + focal_plane mask).
-angles_deg      off-axis angles theta in DEGREES: 'A:B:STEP' (inclusive), a number or a sequence
-                (default: pst.angles_deg).
-azimuth_deg     source azimuth psi in DEGREES, a number or a sequence (default: pst.azimuths_deg).
-rays            paths per angle (adjoint: per receiver) (default: pst.rays).
-method          'forward', 'forward-analog', 'adjoint' or 'adjoint-binned' (default: pst.method).
-max_order       most scatter events per path (default: pst.max_order).
-target_rel_err  stop once every angle's 1 sigma is at most this fraction of its PST.
-baffle          a stray.Baffle (generate_baffle / import_baffle) instead of the scenario's.
-materials       rules 'PATTERN=MODEL[:PARAMS]' ('*=lambertian:0.04') instead of the scenario's.
-seed            random seed (the CLI's --seed, default 1); results do not depend on threads.
-threads         worker threads (None: all cores, as --threads).
+  pst(baffle=PATH, material=[...], angles='A:B:STEP', ...)   # stray pst --baffle PATH ...
+  pst(scenario, ...)                                         # stray pst --scenario FILE ...
+
+scenario            a TOML path, a dict of keys or a stray.Scenario; None with baffle= given: the
+                    --baffle mode; None without baffle=: the built-in default scenario.
+baffle              a mesh file (str or os.PathLike, read in `units`) or a stray.Baffle; with a
+                    scenario it replaces the scenario's baffle.
+material            rule(s) 'PATTERN=MODEL[:PARAMS]' ('*=lambertian:0.04'), as --material; required
+                    in the --baffle mode, with a scenario they replace its [materials].
+angles              off-axis angles theta in DEGREES: 'A:B:STEP' (inclusive), a number or a
+                    sequence; required in the --baffle mode (scenario: default pst.angles_deg).
+azimuth_deg         source azimuth psi in DEGREES, a number or a sequence (default 0, or
+                    pst.azimuths_deg).
+rays                paths per angle (adjoint: per receiver) (default 100000, or pst.rays).
+method              'forward', 'forward-analog', 'adjoint' or 'adjoint-binned' (default 'forward',
+                    or pst.method).
+receiver            'exit' (the exit-aperture disk) or 'focal' (ideal lens + focal-plane mask; a
+                    scenario's traced lens).
+mask                --baffle mode, focal receiver: 'none' (the 3 x 6 deg field) or 'nslit'.
+aperture_radius_mm  --baffle mode: exit-aperture / lens clear radius, MM (default 28).
+focal_length_mm     --baffle mode: focal length of the ideal lens, MM (default 100).
+slit_width_deg      --baffle mode, mask='nslit': slit width, DEGREES (default: from B = 0.54 deg^2).
+units               length unit of a mesh file: 'mm' or 'm'.
+max_order           most scatter events per path (default 6, or pst.max_order).
+target_rel_err      stop once every angle's 1 sigma is at most this fraction of its PST.
+seed                random seed (the CLI's --seed, default 1); results do not depend on threads.
+threads             worker threads (0 or None: all cores, as --threads).
 
 Returns a PstResult with numpy arrays theta_deg, psi_deg (degrees), pst, pst_err, direct,
-scattered (dimensionless, 1 sigma errors), by_order (n, max_order+1), by_part (n, parts).
-Raises stray.InputError on bad input, KeyboardInterrupt on Ctrl-C.)");
+scattered (dimensionless, 1 sigma errors), by_order (n, max_order+1) and the dict by_part
+(part name -> (n,) array). Raises stray.InputError on bad input, KeyboardInterrupt on Ctrl-C.)");
 }
 
 }  // namespace stray::python

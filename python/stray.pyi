@@ -70,7 +70,7 @@ class PstResult:
     truncated_fraction: FloatArray
     by_order: FloatArray        # (n, max_order + 1), column k = exactly k scatter events
     part_names: list[str]
-    by_part: FloatArray         # (n, len(part_names)), scattered PST by part of the last scatter
+    by_part: dict[str, FloatArray]  # part name -> (n,), scattered PST by the part of the last scatter
     mechanism_names: list[str]  # direct, baffle, optics_scatter, ghost
     by_mechanism: FloatArray    # (n, 4)
     receiver: str
@@ -85,12 +85,17 @@ class PstResult:
         """The CSV of `stray pst --out FILE.csv`."""
     def __len__(self) -> int: ...
 
-def pst(scenario: ScenarioLike = None, *, receiver: str = "exit", angles_deg: Optional[Degrees] = None,
+def pst(scenario: ScenarioLike = None, *, baffle: Union[None, str, "PathLike[str]", Baffle] = None,
+        material: Union[None, str, Sequence[str]] = None, angles: Optional[Degrees] = None,
         azimuth_deg: Optional[Degrees] = None, rays: Optional[int] = None, method: Optional[str] = None,
-        max_order: Optional[int] = None, target_rel_err: Optional[float] = None, baffle: Optional[Baffle] = None,
-        materials: Optional[Sequence[str]] = None, seed: int = 1, threads: Optional[int] = None) -> PstResult:
-    """PST(theta, psi) of the scenario's baffle, as `stray pst --scenario FILE --json` (same numbers for
-    the same seed). Angles in degrees; receiver 'exit' or 'focal'."""
+        receiver: str = "exit", mask: Optional[str] = None, aperture_radius_mm: Optional[float] = None,
+        focal_length_mm: Optional[float] = None, slit_width_deg: Optional[float] = None, units: str = "mm",
+        max_order: Optional[int] = None, target_rel_err: Optional[float] = None, seed: int = 1,
+        threads: Optional[int] = 0) -> PstResult:
+    """PST(theta, psi), as `stray pst --json` (same numbers for the same inputs and seed):
+    baffle=PATH with material= and angles= (no scenario) is `stray pst --baffle PATH`, with its defaults;
+    otherwise the scenario (default: the built-in one) with the arguments over it. Angles in degrees,
+    lengths in mm; receiver 'exit' or 'focal'."""
 
 class AlbedoCase:
     altitude_km: float

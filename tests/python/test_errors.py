@@ -36,14 +36,14 @@ def test_bad_set_key(cli, tmp_path):
 def test_bad_angles(cli, fast_scenario):
     expected = cli_message(cli, "pst", "--scenario", fast_scenario, "--angles", "10:0:5")
     with pytest.raises(stray.InputError) as e:
-        stray.pst(fast_scenario, angles_deg="10:0:5")
+        stray.pst(fast_scenario, angles="10:0:5")
     assert str(e.value) == expected
 
 
 def test_bad_material(cli, fast_scenario):
     expected = cli_message(cli, "pst", "--scenario", fast_scenario, "--material", "*=velvet:0.1")
     with pytest.raises(stray.InputError) as e:
-        stray.pst(fast_scenario, materials=["*=velvet:0.1"])
+        stray.pst(fast_scenario, material=["*=velvet:0.1"])
     assert str(e.value) == expected
 
 

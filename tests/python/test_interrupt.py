@@ -14,13 +14,13 @@ CHILD = textwrap.dedent("""
     scenario = sys.argv[1]
     print("tracing", flush=True)
     try:
-        stray.pst(scenario, rays=10**10, angles_deg="0:90:1", method="forward", threads=2)
+        stray.pst(scenario, rays=10**10, angles="0:90:1", method="forward", threads=2)
         print("finished", flush=True)
         sys.exit(3)
     except KeyboardInterrupt:
         print("interrupted", flush=True)
     # The stop request is cleared: the next trace runs to its end.
-    r = stray.pst(scenario, rays=2000, angles_deg="10:20:10")
+    r = stray.pst(scenario, rays=2000, angles="10:20:10")
     print("after", len(r), flush=True)
     sys.exit(7)
 """)
