@@ -24,6 +24,7 @@
 #include "core/work_share.h"
 #include "stray/version.h"
 #include "study/chain.h"
+#include "study/git_revision.h"
 #include "study/report.h"
 #include "study/report_figures.h"
 #include "study/run_setup.h"
@@ -44,38 +45,6 @@ struct RunOptions {
   CheckpointFlags checkpoint;
 };
 
-std::string shell_output(const std::string& command) {
-  std::string out;
-  FILE* p = popen(command.c_str(), "r");
-  if (!p) return out;
-  char buf[256];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  if (pclose(p) != 0) return "";
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
-// HEAD of the source checkout the executable was built from, read at run time (never invented):
-// "unknown" when that folder is not a git checkout or git is missing.
-void git_revision(study::RunMeta& meta) {
-  meta.git_revision_source = fmt::format("git rev-parse HEAD in {} at run time", kSourceDir);
-  std::error_code ec;
-  if (!fs::exists(fs::path(kSourceDir) / ".git", ec)) {
-    meta.git_revision = "unknown";
-    meta.git_revision_source = fmt::format("unknown: {} is not a git checkout", kSourceDir);
-    return;
-  }
-  const std::string dir = fmt::format("'{}'", kSourceDir);
-  meta.git_revision = shell_output("git -C " + dir + " rev-parse HEAD 2>/dev/null");
-  if (meta.git_revision.empty()) {
-    meta.git_revision = "unknown";
-    return;
-  }
-  if (!shell_output("git -C " + dir + " status --porcelain --untracked-files=no 2>/dev/null").empty())
-    meta.git_revision += "-dirty";
-}
-
 void run_command(const RunOptions& o, const GlobalOptions& global, const std::function<void(double)>& checkpoint_interval) {
   if (o.print_defaults) {
     fmt::print("{}", study::scenario_reference());
@@ -95,7 +64,9 @@ void run_command(const RunOptions& o, const GlobalOptions& global, const std::fu
   meta.threads = tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
   meta.mpi_ranks = work_share().ranks;
   meta.scenario_file = o.scenario.empty() ? "built-in default scenario (= assets/scenarios/starmapper.toml)" : o.scenario;
-  git_revision(meta);
+  const study::GitRevision git = study::read_git_revision();
+  meta.git_revision = git.revision;
+  meta.git_revision_source = git.source;
   meta.setup_seconds = std::chrono::duration<double>(Clock::now() - t_setup).count();
   log_info("run: scenario {}{}, seed {}, {} thread(s)", meta.scenario_file, setup.quick ? " (quick)" : "", meta.seed,
            meta.threads);

@@ -17,6 +17,7 @@
 #include "core/work_share.h"
 #include "python/bindings.h"
 #include "stray/version.h"
+#include "study/git_revision.h"
 #include "study/chain.h"
 #include "study/report.h"
 #include "study/report_figures.h"
@@ -42,9 +43,9 @@ void bind_run(py::module_& m) {
         meta.seed = seed;
         meta.mpi_ranks = work_share().ranks;
         meta.scenario_file = scenario_label(scenario);
-        // The CLI reads `git rev-parse HEAD` of the source tree (app/cmd_run.cpp); the module does not.
-        meta.git_revision = "unknown";
-        meta.git_revision_source = "not read by the Python module";
+        const study::GitRevision git = study::read_git_revision();  // as stray run reports it
+        meta.git_revision = git.revision;
+        meta.git_revision_source = git.source;
         meta.setup_seconds = std::chrono::duration<double>(Clock::now() - t_setup).count();
         const nlohmann::json summary = traced_call(threads, [&] {
           meta.threads = static_cast<int>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
@@ -72,8 +73,8 @@ irradiance and the Sun -> orbit -> detection. Returns the summary.json of the ru
 same writer): 'headline' (pst_exit_at_exclusion, required_elevation, worst_orbit_focal_w_m2 in
 W/m^2, detected_everywhere, min_margin, ...), 'cases', 'pst_exit', 'pst_focal', 'scenario', the
 seed, threads and timings in s. quick: few paths and coarse grids (run.quick). out: also write the
-report, summary.json, CSVs and figures into that folder, as `stray run --out DIR`. git_revision is
-'unknown' here (the CLI reads it from its source checkout).)");
+report, summary.json, CSVs and figures into that folder, as `stray run --out DIR`. git_revision: HEAD of the
+source checkout the module was built from, as `stray run` reports it.)");
 }
 
 }  // namespace stray::python

@@ -15,6 +15,7 @@ MAY_USE = {
     "plot": {"core", "geometry", "sensor"},
     "study": {"core", "geometry", "optics", "raytrace", "albedo", "sensor", "plot"},
     "app": {"core", "geometry", "optics", "raytrace", "albedo", "sensor", "plot", "study"},
+    "python": {"core", "geometry", "optics", "raytrace", "albedo", "sensor", "plot", "study"},  # not app/
 }
 root = pathlib.Path(__file__).resolve().parent.parent
 include = re.compile(r'^\s*#\s*include\s+"([a-z_]+)/')

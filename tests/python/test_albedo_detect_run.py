@@ -9,7 +9,7 @@ import pytest
 
 import stray
 
-META = {"git_revision", "git_revision_source", "timings_s", "threads", "scenario_file"}
+META = {"timings_s", "threads", "scenario_file"}
 
 
 @pytest.fixture(scope="module")
