@@ -237,7 +237,14 @@ std::vector<EarthCell> sunlit_visible_cells(const AlbedoScene& scene, const Refl
   const CapFrame f = make_cap_frame(scene, o);
   std::vector<EarthCell> cells;
   const double R = f.radius_m;
+  // Bounded (issue 18, docs/cli.md "Size limits"): a fine step over a wide cap (a high orbit looking
+  // down) makes ~1/step² cells of 80 bytes; 0.01° at GEO took 23 GB before std::bad_alloc.
+  constexpr std::size_t kMaxSourceCells = 20'000'000;
   walk_cells(f, grid, o, scene.solar_irradiance_w_m2, 0, f.rows, [&](const CellSample& s) {
+    if (cells.size() >= kMaxSourceCells)
+      throw_input_error("earth.step_deg (--step-deg): the Earth source of this albedo case holds more than {} cells "
+                        "at a {:g}° step over a {:.1f}° cap; use a coarser step",
+                        kMaxSourceCells, rad_to_deg(f.step_rad), rad_to_deg(f.cap_rad));
     EarthCell c;
     const Eigen::Vector3d n_cap(s.sin_c * s.cos_a_az, s.sin_c * s.sin_a, s.cos_c);
     c.normal = f.frame_from_cap * n_cap;

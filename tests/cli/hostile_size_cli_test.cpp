@@ -225,6 +225,26 @@ TEST_P(HostileSizeCli, RefusedUpFrontWithTheLimitNamedAndSmallMemory) {
 INSTANTIATE_TEST_SUITE_P(Rows, HostileSizeCli, ::testing::ValuesIn(rows()),
                          [](const ::testing::TestParamInfo<Hostile>& info) { return info.param.name; });
 
+// The Earth source of `render --scenario` (and the Python focal_map) holds one 80-byte cell per
+// integration cell: 0.01° over the 81° cap seen from GEO looking down made ~1.7e8 cells, 23 GB and
+// std::bad_alloc (exit 1). It stops at 2e7 cells with exit 2 naming earth.step_deg: ~3 GB at the
+// refusal, so this row has its own bound (and none under AddressSanitizer, which it would triple).
+TEST(HostileSizeCli, EarthSourceOfAFineStepFromGeoIsRefused) {
+  if (std::getenv("STRAY_SANITIZED")) GTEST_SKIP() << "~3 GB before the refusal; tripled by ASan";
+  const fs::path dir = stray::test::scratch_dir("stray_hostile_size_geo");
+  write_text(dir / "geo.toml",
+             "[earth]\nstep_deg = 0.01\n[albedo]\naltitudes_km = \"35786\"\nelevations_deg = \"-80\"\n");
+  const stray::test::MeasuredRun r = stray::test::run_stray_measured(
+      "--threads 2 render --scenario " + (dir / "geo.toml").string() + " --rays 1000 --out " + (dir / "g.png").string(),
+      {}, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("earth.step_deg"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than 20000000 cells"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "g.png"));
+  EXPECT_LT(r.peak_rss_mb, 4000.0);
+  fs::remove_all(dir);
+}
+
 // Below the limits the same kinds of input are read as before: the limit flag does not change a
 // result, and the defaults leave a fine baffle far inside.
 TEST(HostileSizeCli, InputsAtTheLimitAreAccepted) {
