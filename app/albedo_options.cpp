@@ -83,6 +83,9 @@ LoadedInputs load_inputs(const CommonOptions& o) {
   check_finite_positive(o.bin_deg, "--bin-deg");
   if (!std::isfinite(o.solar_w_m2) || o.solar_w_m2 < 0) throw_input_error("--solar-w-m2: must be ≥ 0, got {}", o.solar_w_m2);
   if (o.step_deg > 10.0) throw_input_error("--step-deg: {} is coarser than 10°", o.step_deg);
+  // Time grows as 1/step² (0.01°: ~1.5 s a case on one core at 500 km; 0.001°: ~150 s); finer
+  // than 0.001° would run for hours to days per case (docs/cli.md "Size limits").
+  if (o.step_deg < 0.001) throw_input_error("--step-deg: {} is finer than the 0.001° limit", o.step_deg);
   if (o.fov_deg > 180.0) throw_input_error("--fov-deg: {} exceeds 180°", o.fov_deg);
   if (!o.pst_focal.empty() && o.pst_receiver == "focal" && !o.pst.empty())
     throw_input_error("--pst-focal: --pst is already the focal curve (--pst-receiver focal)");

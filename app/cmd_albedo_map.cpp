@@ -54,6 +54,7 @@ AlbedoScene map_scene(const MapOptions& o) {
   if (!(std::isfinite(o.radius_km) && o.radius_km > 0)) throw_input_error("--radius-km {}: must be positive", o.radius_km);
   if (!(std::isfinite(o.step_deg) && o.step_deg > 0 && o.step_deg <= 10))
     throw_input_error("--step-deg {}: must be in (0, 10]", o.step_deg);
+  if (o.step_deg < 0.001) throw_input_error("--step-deg: {} is finer than the 0.001° limit", o.step_deg);
   if (!(std::isfinite(o.solar_w_m2) && o.solar_w_m2 >= 0)) throw_input_error("--solar-w-m2: must be >= 0");
   albedo::MapPlacement place;
   if (!o.subsat_deg.empty()) {

@@ -187,6 +187,9 @@ std::vector<Hostile> rows() {
       {"AlbedoOrbitSpinPhases1e9", nullptr,
        "albedo orbit --uniform 0.3 --attitude spin --spin-phases 1000000000 --out {dir}/orbit.csv",
        {"--spin-phases", "3600"}, "orbit.csv"},
+      {"AlbedoStepFinerThanTheLimit", nullptr,
+       "albedo --uniform 0.3 --altitude-km 500 --elevation-deg 30 --step-deg 0.00001 --spectrum {dir}/spectrum.csv",
+       {"--step-deg", "0.001"}, "spectrum.csv"},
       {"MaxTrianglesZero", nullptr, "--max-triangles 0 baffle inspect {dir}/none.obj", {"--max-triangles", "not in range"},
        ""},
   };
