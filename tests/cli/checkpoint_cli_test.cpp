@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
@@ -74,38 +75,74 @@ json numbers_of_pst(const std::string& out) {
 
 const std::string kScenario = std::string(STRAY_SOURCE_DIR) + "/tests/cli/scenarios/fast_starmapper.toml";
 
+// `stray ARGS...` started without a shell; SIGKILL at a random moment after `file` has been
+// written (so that a checkpoint exists), U(0, max_extra_s) later. Returns the exit status, -1 when
+// the kill ended it.
+int kill_after_checkpoint(std::vector<std::string> args, const fs::path& file, std::mt19937& rng, double max_extra_s,
+                          double* at_s) {
+  args.insert(args.begin(), STRAY_EXE);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  const auto before = fs::exists(file) ? fs::last_write_time(file) : fs::file_time_type::min();
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!freopen("/dev/null", "w", stderr) || !freopen("/dev/null", "w", stdout)) _exit(127);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  if (pid < 0) return -2;
+  const double extra = std::uniform_real_distribution<double>(0.0, max_extra_s)(rng);
+  std::optional<std::chrono::steady_clock::time_point> kill_at;
+  int status = 0;
+  for (;;) {
+    if (waitpid(pid, &status, WNOHANG) == pid) break;
+    const auto now = std::chrono::steady_clock::now();
+    if (!kill_at && fs::exists(file) && fs::last_write_time(file) != before)
+      kill_at = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(extra));
+    if (kill_at && now >= *kill_at) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  *at_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 TEST(Checkpoint, RunKilledAtRandomMomentsResumesToTheSameSummary) {
   const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
   // Two PST block runs of 2 chunks each, then the albedo, orbit and detection stages.
   const std::string scenario_args = q(kScenario) + " --set pst.rays=300000";
   const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "run.ckpt";
-  const auto start = std::chrono::steady_clock::now();
   const CliRun a = run_stray("run " + scenario_args + " --quiet --out " + q(plain));
   ASSERT_EQ(a.code, 0) << a.err;
-  const double full_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::random_device device;
   const unsigned seed = device();
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> moment(0.15 * full_s, 0.85 * full_s);
-  std::vector<std::string> args{"run", kScenario, "--set", "pst.rays=300000", "--quiet", "--out", resumed.string(),
-                                "--checkpoint-every", "0"};
-  // Kill it at a random moment; then kill the resumed run at a random moment too (when a
-  // checkpoint exists by then), and let the third attempt finish.
+  const std::vector<std::string> args{"run", kScenario, "--set", "pst.rays=300000", "--quiet", "--out", resumed.string(),
+                                      "--checkpoint-every", "0"};
+  // Killed at a random moment after its first checkpoint; the resumed run killed at a random
+  // moment after it has written one more (while it is still tracing, or later); the third
+  // attempt finishes.
   int kills = 0;
   for (int attempt = 0; attempt < 2; ++attempt) {
-    std::vector<std::string> a2 = args;
-    const bool have = fs::exists(ckpt);
-    a2.insert(a2.end(), {have ? "--resume" : "--checkpoint", ckpt.string()});
-    const double t = moment(rng);
-    const int code = run_and_signal(a2, t, SIGKILL);
-    std::printf("attempt %d (random seed %u): SIGKILL after %.2f s of a %.2f s run: exit %d, checkpoint %s\n", attempt,
-                seed, t, full_s, code, fs::exists(ckpt) ? "written" : "not yet written");
+    std::vector<std::string> run_args = args;
+    run_args.insert(run_args.end(), {attempt == 0 ? "--checkpoint" : "--resume", ckpt.string()});
+    double at_s = 0;
+    const int code = kill_after_checkpoint(run_args, ckpt, rng, attempt == 0 ? 1.0 : 2.0, &at_s);
+    std::printf("attempt %d (random seed %u): %s after %.2f s\n", attempt, seed,
+                code == -1 ? "SIGKILL" : ("exit " + std::to_string(code)).c_str(), at_s);
+    ASSERT_TRUE(code == -1 || code == 0) << "attempt " << attempt << ": exit " << code;
+    ASSERT_TRUE(fs::exists(ckpt));
     if (code == -1) ++kills;
   }
   ASSERT_GE(kills, 1) << "the run ended before it was killed";
-  const std::string how = fs::exists(ckpt) ? "--resume " + q(ckpt) : "--checkpoint " + q(ckpt);
-  const CliRun b = run_stray("run " + scenario_args + " --quiet --threads 1 --out " + q(resumed) + " " + how);
+  const CliRun b = run_stray("run " + scenario_args + " --quiet --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
   ASSERT_EQ(b.code, 0) << b.err;
   EXPECT_EQ(numbers_of_summary(plain), numbers_of_summary(resumed)) << "random seed " << seed;
   for (const char* csv : {"pst_exit.csv", "pst_focal.csv", "albedo_cases.csv", "orbit.csv", "detection.csv"})
