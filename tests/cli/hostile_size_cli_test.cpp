@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_run.h"
@@ -204,7 +205,10 @@ class HostileSizeCli : public ::testing::TestWithParam<Hostile> {};
 
 TEST_P(HostileSizeCli, RefusedUpFrontWithTheLimitNamedAndSmallMemory) {
   const Hostile& row = GetParam();
-  const fs::path dir = stray::test::scratch_dir("stray_hostile_size");
+  // Named for the row (the test's own name holds a '/', which would leave a parent folder behind).
+  const fs::path dir = fs::temp_directory_path() / ("stray_hostile_size_" + row.name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
   if (row.write) row.write(dir);
   std::vector<std::string> inputs;
   for (const auto& e : fs::directory_iterator(dir)) inputs.push_back(e.path().filename().string());
