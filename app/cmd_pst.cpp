@@ -409,7 +409,7 @@ void add_pst_command(CLI::App& parent, const GlobalOptions& global) {
                               "then the most traced; --scenario: default "
                               "pst.target_rel_err)", raytrace::kBlocksPerChunk * raytrace::kPathsPerBlock))
       ->check(CLI::Range(1e-6, 1.0));
-  cmd->add_option("--rays", o->rays, "Paths per angle (--scenario: default pst.rays)")->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000'000}))
+  cmd->add_option("--rays", o->rays, "Paths per angle (--scenario: default pst.rays)")->check(CLI::Range(std::uint64_t{1}, study::kPstMaxRays))
       ->capture_default_str();
   cmd->add_option("--method", o->method,
                   "forward (next-event estimation + MIS), forward-analog (scores only on crossing the receiver), "

@@ -147,6 +147,9 @@ PstCall scenario_mode(const PstArgs& a) {
 
 PstResult trace(const PstArgs& a) {
   if (a.receiver != "exit" && a.receiver != "focal") throw_input_error("--receiver {}: exit or focal", a.receiver);
+  // The bound of --rays and pst.rays (docs/cli.md "Size limits").
+  if (a.rays && !(*a.rays >= 1 && *a.rays <= study::kPstMaxRays))
+    throw_input_error("--rays: {} is outside [1, {}]", *a.rays, study::kPstMaxRays);
   const PstCall c = a.scenario.is_none() && !a.baffle.is_none() ? baffle_mode(a) : scenario_mode(a);
   for (double angle : c.angles_deg)
     if (angle < 0 || angle > 180) throw_input_error("--angles: off-axis angle {}° outside [0°, 180°]", angle);

@@ -15,6 +15,7 @@ inline constexpr double kPstFieldXDeg = 3.0, kPstFieldYDeg = 6.0;  // field: 3°
 inline constexpr double kPstSlitLengthDeg = 6.0, kPstSlitSpacingDeg = 3.0;  // docs/model.md §4
 inline constexpr double kPstSlitSolidAngleDeg2 = 0.54;
 inline constexpr std::uint64_t kPstRays = 100'000;
+inline constexpr std::uint64_t kPstMaxRays = 10'000'000'000;  // --rays and pst.rays at most (docs/cli.md "Size limits")
 inline constexpr int kPstMaxOrder = 6;
 inline constexpr int kPstMaxGhostOrder = 2;
 inline constexpr const char* kPstMethod = "forward";

@@ -52,3 +52,11 @@ def test_help_states_units():
     assert "DEGREES" in doc and "dimensionless" in doc and "seed" in doc
     assert "W/m^2" in stray.focal_map.__doc__ and "KM" in stray.albedo.__doc__
     assert "degrees" in stray.PstResult.theta_deg.__doc__
+
+
+def test_rays_bound():
+    # --rays and pst.rays stop at 1e10 (docs/cli.md "Size limits"); so does rays=.
+    with pytest.raises(stray.InputError, match=r"--rays: 1000000000000 is outside \[1, 10000000000\]"):
+        stray.pst(rays=10**12)
+    with pytest.raises(stray.InputError, match="--rays: 0 is outside"):
+        stray.pst(rays=0)
