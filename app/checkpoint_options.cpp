@@ -39,9 +39,12 @@ void remember_command_line(int argc, char** argv) {
 
 std::string fingerprint_command_line() {
   // Flags that change neither the numbers nor which inputs are read: where and how results are
-  // written, the thread count, the checkpoint flags (the seed is an item of its own).
-  static const std::vector<std::string> with_value{"--checkpoint", "--checkpoint-every", "--resume", "--threads",
-                                                   "--seed", "--out", "--plot", "--csv"};
+  // written, the thread count, the checkpoint flags, the input size limits (the inputs themselves
+  // are hashed; the seed is an item of its own).
+  static const std::vector<std::string> with_value{"--checkpoint",    "--checkpoint-every", "--resume",
+                                                   "--threads",       "--seed",             "--out",
+                                                   "--plot",          "--csv",              "--max-triangles",
+                                                   "--max-grid-cells", "--max-stars"};
   std::string out;
   for (std::size_t i = 0; i < g_words.size(); ++i) {
     const std::string& w = g_words[i];

@@ -22,7 +22,8 @@ void add_checkpoint_options(CLI::App* cmd, CheckpointFlags& flags);
 
 // main keeps the command line: its words, without the flags that change neither the numbers nor
 // the inputs (--checkpoint, --checkpoint-every, --resume, --threads, --quiet; the outputs --out,
-// --plot, --csv, --json; --seed, an item of its own), are the "command" of the fingerprint.
+// --plot, --csv, --json; the size limits --max-triangles, --max-grid-cells, --max-stars; --seed,
+// an item of its own), are the "command" of the fingerprint.
 void remember_command_line(int argc, char** argv);
 std::string fingerprint_command_line();
 

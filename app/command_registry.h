@@ -12,6 +12,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "albedo/grid_limits.h"
+#include "geometry/input_limits.h"
+#include "sensor/star_catalog.h"
+
 namespace stray::app {
 
 // Flags shared by every subcommand (docs/cli.md "Common rules").
@@ -20,9 +24,9 @@ struct GlobalOptions {
   unsigned long long seed = 1;  // fixed default, printed in every output
   bool quiet = false;
   // Input size limits (issue 18; docs/cli.md "Size limits"); main hands them to the readers.
-  std::uint64_t max_triangles = 10'000'000;     // geometry::kDefaultMaxTriangles
-  std::uint64_t max_grid_cells = 100'000'000;   // albedo::kDefaultMaxGridCells
-  std::uint64_t max_stars = 10'000'000;         // sensor::kDefaultMaxStars
+  std::uint64_t max_triangles = geometry::kDefaultMaxTriangles;
+  std::uint64_t max_grid_cells = albedo::kDefaultMaxGridCells;
+  std::uint64_t max_stars = sensor::kDefaultMaxStars;
 };
 
 using CommandSetup = void (*)(CLI::App& parent, const GlobalOptions& global);
