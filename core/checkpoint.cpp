@@ -163,7 +163,10 @@ std::string word_difference(const std::string& was, const std::string& now) {
   const auto join = [&](const std::vector<std::string>& w) {
     const std::size_t first = head > 0 ? head - 1 : head;  // one word of context: the flag of a value
     std::string out;
-    for (std::size_t i = first; i < w.size() - tail; ++i) out += (out.empty() ? "" : " ") + w[i];
+    for (std::size_t i = first; i < w.size() - tail; ++i) {
+      if (!out.empty()) out += ' ';
+      out += w[i];
+    }
     return out;
   };
   return fmt::format("checkpoint: '{}', now: '{}'", join(a), join(b));

@@ -38,28 +38,6 @@ using stray::test::slurp;
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-// `stray ARGS...` without a shell; `signal_number` after `delay_s`; the exit status (-1 when a
-// signal ended it).
-int run_and_signal(std::vector<std::string> args, double delay_s, int signal_number) {
-  args.insert(args.begin(), STRAY_EXE);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);  // or the child's freopen would print the parent's buffered lines again
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!freopen("/dev/null", "w", stderr) || !freopen("/dev/null", "w", stdout)) _exit(127);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  if (pid < 0) return -2;
-  std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
-  kill(pid, signal_number);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // summary.json without what may differ between two runs of the same numbers.
 json numbers_of_summary(const fs::path& dir) {
   json j = json::parse(slurp(dir / "summary.json"));
@@ -75,16 +53,17 @@ json numbers_of_pst(const std::string& out) {
 
 const std::string kScenario = std::string(STRAY_SOURCE_DIR) + "/tests/cli/scenarios/fast_starmapper.toml";
 
-// `stray ARGS...` started without a shell; SIGKILL at a random moment after `file` has been
-// written (so that a checkpoint exists), U(0, max_extra_s) later. Returns the exit status, -1 when
-// the kill ended it.
-int kill_after_checkpoint(std::vector<std::string> args, const fs::path& file, std::mt19937& rng, double max_extra_s,
-                          double* at_s) {
+// `stray ARGS...` started without a shell; `signal_number` at a random moment after `file` has
+// been (re)written, so that a checkpoint exists: U(0, max_extra_s) later. Returns the exit status,
+// -1 when the signal ended it (SIGKILL). Waiting for the run's own checkpoint rather than a fixed
+// delay keeps the moment inside the run on a fast, a loaded or a sanitizer build alike.
+int signal_after_checkpoint(std::vector<std::string> args, const fs::path& file, int signal_number, std::mt19937& rng,
+                            double max_extra_s, double* at_s = nullptr) {
   args.insert(args.begin(), STRAY_EXE);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  std::fflush(stdout);
+  std::fflush(stdout);  // or the child's freopen would print the parent's buffered lines again
   const auto before = fs::exists(file) ? fs::last_write_time(file) : fs::file_time_type::min();
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = fork();
@@ -95,36 +74,45 @@ int kill_after_checkpoint(std::vector<std::string> args, const fs::path& file, s
   }
   if (pid < 0) return -2;
   const double extra = std::uniform_real_distribution<double>(0.0, max_extra_s)(rng);
-  std::optional<std::chrono::steady_clock::time_point> kill_at;
+  std::optional<std::chrono::steady_clock::time_point> signal_at;
   int status = 0;
   for (;;) {
     if (waitpid(pid, &status, WNOHANG) == pid) break;
     const auto now = std::chrono::steady_clock::now();
-    if (!kill_at && fs::exists(file) && fs::last_write_time(file) != before)
-      kill_at = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(extra));
-    if (kill_at && now >= *kill_at) {
-      kill(pid, SIGKILL);
+    if (!signal_at && fs::exists(file) && fs::last_write_time(file) != before)
+      signal_at = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(extra));
+    if (signal_at && now >= *signal_at) {
+      kill(pid, signal_number);
       waitpid(pid, &status, 0);
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  *at_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (at_s) *at_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Path counts: a fifth under the sanitizers (STRAY_SANITIZED=1, the CI's ASan tree), which run
+// several times slower; the same assertions.
+std::string rays(std::uint64_t n) { return std::to_string(std::getenv("STRAY_SANITIZED") ? n / 5 : n); }
+
+std::mt19937 test_rng(unsigned* seed_out) {
+  std::random_device device;
+  *seed_out = device();
+  return std::mt19937(*seed_out);
 }
 
 TEST(Checkpoint, RunKilledAtRandomMomentsResumesToTheSameSummary) {
   const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
   // Two PST block runs of 2 chunks each, then the albedo, orbit and detection stages.
-  const std::string scenario_args = q(kScenario) + " --set pst.rays=300000";
+  const std::string scenario_args = q(kScenario) + " --set pst.rays=" + rays(300000);
   const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "run.ckpt";
   const CliRun a = run_stray("run " + scenario_args + " --quiet --out " + q(plain));
   ASSERT_EQ(a.code, 0) << a.err;
 
-  std::random_device device;
-  const unsigned seed = device();
-  std::mt19937 rng(seed);
-  const std::vector<std::string> args{"run", kScenario, "--set", "pst.rays=300000", "--quiet", "--out", resumed.string(),
+  unsigned seed = 0;
+  std::mt19937 rng = test_rng(&seed);
+  const std::vector<std::string> args{"run", kScenario, "--set", "pst.rays=" + rays(300000), "--quiet", "--out", resumed.string(),
                                       "--checkpoint-every", "0"};
   // Killed at a random moment after its first checkpoint; the resumed run killed at a random
   // moment after it has written one more (while it is still tracing, or later); the third
@@ -134,7 +122,7 @@ TEST(Checkpoint, RunKilledAtRandomMomentsResumesToTheSameSummary) {
     std::vector<std::string> run_args = args;
     run_args.insert(run_args.end(), {attempt == 0 ? "--checkpoint" : "--resume", ckpt.string()});
     double at_s = 0;
-    const int code = kill_after_checkpoint(run_args, ckpt, rng, attempt == 0 ? 1.0 : 2.0, &at_s);
+    const int code = signal_after_checkpoint(run_args, ckpt, SIGKILL, rng, attempt == 0 ? 1.0 : 2.0, &at_s);
     std::printf("attempt %d (random seed %u): %s after %.2f s\n", attempt, seed,
                 code == -1 ? "SIGKILL" : ("exit " + std::to_string(code)).c_str(), at_s);
     ASSERT_TRUE(code == -1 || code == 0) << "attempt " << attempt << ": exit " << code;
@@ -153,7 +141,7 @@ TEST(Checkpoint, RunKilledAtRandomMomentsResumesToTheSameSummary) {
 TEST(Checkpoint, SweepStoppedBySigtermResumesToTheSameRanking) {
   const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
   const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "sweep.ckpt";
-  const std::vector<std::string> args{"sweep", kScenario, "--vary", "length_mm=80:120:20", "--set", "pst.rays=1500000",
+  const std::vector<std::string> args{"sweep", kScenario, "--vary", "length_mm=80:120:20", "--set", "pst.rays=" + rays(1000000),
                                       "--quiet"};
   std::string words;
   for (const auto& w : args) words += " '" + w + "'";
@@ -161,7 +149,9 @@ TEST(Checkpoint, SweepStoppedBySigtermResumesToTheSameRanking) {
   ASSERT_EQ(a.code, 0) << a.err;
   std::vector<std::string> b = args;
   b.insert(b.end(), {"--out", resumed.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"});
-  EXPECT_EQ(run_and_signal(b, 1.0, SIGTERM), 143);
+  unsigned seed = 0;
+  std::mt19937 rng = test_rng(&seed);
+  EXPECT_EQ(signal_after_checkpoint(b, ckpt, SIGTERM, rng, 0.3), 143) << "random seed " << seed;
   ASSERT_TRUE(fs::exists(ckpt));
   EXPECT_FALSE(fs::exists(resumed));
   const CliRun c = run_stray(words + " --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
@@ -188,7 +178,7 @@ TEST(Checkpoint, DesignStoppedBySigintResumesToTheSameDesign) {
   const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
   const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "design.ckpt";
   const std::vector<std::string> args{"design",     kScenario, "--vary",           "length_mm=80:120", "--evaluations",
-                                      "5",          "--at-deg", "20",              "--set",            "pst.rays=300000",
+                                      "5",          "--at-deg", "20",              "--set",            "pst.rays=" + rays(300000),
                                       "--quiet"};
   std::string words;
   for (const auto& w : args) words += " '" + w + "'";
@@ -196,7 +186,9 @@ TEST(Checkpoint, DesignStoppedBySigintResumesToTheSameDesign) {
   ASSERT_EQ(a.code, 0) << a.err;
   std::vector<std::string> b = args;
   b.insert(b.end(), {"--out", resumed.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"});
-  EXPECT_EQ(run_and_signal(b, 2.0, SIGINT), 130);
+  unsigned seed = 0;
+  std::mt19937 rng = test_rng(&seed);
+  EXPECT_EQ(signal_after_checkpoint(b, ckpt, SIGINT, rng, 0.3), 130) << "random seed " << seed;
   ASSERT_TRUE(fs::exists(ckpt));
   const CliRun c = run_stray(words + " --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
   ASSERT_EQ(c.code, 0) << c.err;
@@ -212,13 +204,16 @@ class CheckpointPst : public ::testing::Test {
     const CliRun r = run_stray("baffle generate --preset vaned --out " + q(mesh_));
     ASSERT_EQ(r.code, 0) << r.err;
   }
-  std::vector<std::string> args(const std::string& rays = "3000000") const {
+  std::vector<std::string> args(const std::string& n = rays(2000000)) const {
     return {"pst", "--baffle", mesh_.string(), "--material", "*=lambertian:0.04", "--angles", "0:90:2", "--method",
-            "adjoint", "--rays", rays, "--json"};
+            "adjoint", "--rays", n, "--json"};
   }
   static std::string words(const std::vector<std::string>& v) {
     std::string s;
-    for (const auto& w : v) s += (s.empty() ? "" : " ") + ("'" + w + "'");
+    for (const auto& w : v) {
+      if (!s.empty()) s += ' ';
+      s += "'" + w + "'";
+    }
     return s;
   }
   fs::path dir_, mesh_;
@@ -230,7 +225,9 @@ TEST_F(CheckpointPst, SigintWritesACheckpointAndTheResumeEqualsTheUninterruptedR
   ASSERT_EQ(plain.code, 0) << plain.err;
   std::vector<std::string> a = args();
   a.insert(a.end(), {"--checkpoint", ckpt.string(), "--checkpoint-every", "0"});
-  EXPECT_EQ(run_and_signal(a, 1.5, SIGINT), 130);
+  unsigned seed = 0;
+  std::mt19937 rng = test_rng(&seed);
+  EXPECT_EQ(signal_after_checkpoint(a, ckpt, SIGINT, rng, 0.3), 130) << "random seed " << seed;
   ASSERT_TRUE(fs::exists(ckpt)) << "SIGINT wrote no checkpoint";
   const CliRun resumed = run_stray(words(args()) + " --threads 1 --resume " + q(ckpt));
   ASSERT_EQ(resumed.code, 0) << resumed.err;
@@ -247,7 +244,7 @@ TEST_F(CheckpointPst, SigintWritesACheckpointAndTheResumeEqualsTheUninterruptedR
     const fs::path ckpt2 = dir_ / "pst2.ckpt";
     std::vector<std::string> b = args();
     b.insert(b.end(), {"--checkpoint", ckpt2.string(), "--checkpoint-every", "0"});
-    EXPECT_EQ(run_and_signal(b, 1.5, SIGINT), 130);
+    EXPECT_EQ(signal_after_checkpoint(b, ckpt2, SIGINT, rng, 0.3), 130) << "random seed " << seed;
     ASSERT_TRUE(fs::exists(ckpt2));
     const std::string launcher = "OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_rmaps_base_oversubscribe=1 "
                                  "mpirun --allow-run-as-root --oversubscribe -np 2 '" +
