@@ -35,7 +35,9 @@ TEST(BenchCli, MemoryRunReportsTheChildsPeakAgainstItsGoal) {
   // whose shadow memory and quarantine take hundreds of MB more.
   const double rss = m.at("peak_rss_mb").get<double>();
   EXPECT_GT(rss, 10.0);
-  if (!std::getenv("STRAY_SANITIZED")) EXPECT_LT(rss, 200.0);
+  if (!std::getenv("STRAY_SANITIZED")) {
+    EXPECT_LT(rss, 200.0);
+  }
   const nlohmann::json& g = j.at("goals").at("memory_run_peak_rss_mb");
   EXPECT_DOUBLE_EQ(g.at("measured").get<double>(), rss);
   EXPECT_DOUBLE_EQ(g.at("goal_at_most").get<double>(), 200.0);

@@ -36,7 +36,7 @@ using stray::test::CliRun;
 using stray::test::run_stray;
 using stray::test::slurp;
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+using stray::test::q;
 
 // summary.json without what may differ between two runs of the same numbers.
 json numbers_of_summary(const fs::path& dir) {

@@ -52,6 +52,14 @@ inline CliRun run_command(const std::string& launcher, const std::string& args,
   return r;
 }
 
+// A path as one single-quoted shell word (for paths without a quote of their own).
+inline std::string q(const std::filesystem::path& p) {
+  std::string word = "'";
+  word += p.string();
+  word += '\'';
+  return word;
+}
+
 // `stray ARGS` (ARGS as shell words), run in folder `cwd` when given.
 inline CliRun run_stray(const std::string& args, const std::filesystem::path& cwd = {}) {
   return run_command(std::string("'") + STRAY_EXE + "' ", args, cwd);

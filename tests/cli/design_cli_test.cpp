@@ -98,8 +98,9 @@ TEST(DesignCli, ALengthConstraintHoldsAndIsReached) {
   EXPECT_LE(best_length, 200.0 + 1e-6);
   EXPECT_GT(best_length, 190.0);
   for (const auto& e : d["evaluations"])
-    if (e["valid"].get<bool>() && e["feasible"].get<bool>())
+    if (e["valid"].get<bool>() && e["feasible"].get<bool>()) {
       EXPECT_LE(e["values"]["length_mm"].get<double>(), 200.0 + 1e-6);
+    }
   fs::remove_all(dir);
 }
 

@@ -224,7 +224,9 @@ TEST_P(HostileSizeCli, RefusedUpFrontWithTheLimitNamedAndSmallMemory) {
   }
   // The refusal reads a header or a bounded line, never the announced size. AddressSanitizer's
   // shadow memory makes any process large (STRAY_SANITIZED=1: no bound).
-  if (!std::getenv("STRAY_SANITIZED")) EXPECT_LT(r.peak_rss_mb, 300.0) << args;
+  if (!std::getenv("STRAY_SANITIZED")) {
+    EXPECT_LT(r.peak_rss_mb, 300.0) << args;
+  }
   EXPECT_LT(r.seconds, 30.0) << args;
   fs::remove_all(dir);
 }

@@ -71,7 +71,9 @@ TEST_F(Soak, FiftyConsecutivePstCallsKeepMemoryFlatAndLeaveNoTemporary) {
   RecordProperty("last_peak_rss_mb", std::to_string(last));
   std::printf("soak: %d pst calls, peak RSS first five %.1f MB, last five %.1f MB, max %.1f MB\n", calls, first, last,
               *std::max_element(rss.begin(), rss.end()));
-  if (!sanitized()) EXPECT_LE(last, first * 1.10 + 5.0) << "memory grew over consecutive calls";
+  if (!sanitized()) {
+    EXPECT_LE(last, first * 1.10 + 5.0) << "memory grew over consecutive calls";
+  }
   EXPECT_TRUE(temporaries(dir).empty()) << temporaries(dir).front();
   EXPECT_TRUE(fs::is_empty(tmp)) << "a child left a file in its TMPDIR";
   for (const auto& e : fs::directory_iterator(out)) {
@@ -94,7 +96,9 @@ TEST_F(Soak, LongAdjointRunKeepsThePeakOfAShortOne) {
   std::printf("soak: adjoint 181 angles, %llu paths %.1f MB in %.1f s, %llu paths %.1f MB in %.1f s\n",
               static_cast<unsigned long long>(short_paths), small.peak_rss_mb, small.seconds,
               static_cast<unsigned long long>(long_paths), large.peak_rss_mb, large.seconds);
-  if (!sanitized()) EXPECT_LE(large.peak_rss_mb, small.peak_rss_mb * 1.10) << "memory grew with the path count";
+  if (!sanitized()) {
+    EXPECT_LE(large.peak_rss_mb, small.peak_rss_mb * 1.10) << "memory grew with the path count";
+  }
   EXPECT_TRUE(temporaries(dir).empty()) << temporaries(dir).front();
   EXPECT_TRUE(fs::is_empty(tmp)) << "a child left a file in its TMPDIR";
   EXPECT_TRUE(fs::exists(dir / ("pst_" + std::to_string(long_paths) + ".csv")));

@@ -26,7 +26,7 @@ using stray::test::files_in;
 
 fs::path scratch() { return stray::test::scratch_dir("stray_surface_scatter_cli"); }
 CliRun run(const fs::path& dir, const std::string& args) { return stray::test::run_stray(args, dir); }
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+using stray::test::q;
 fs::path src(const std::string& rel) { return fs::path(STRAY_SOURCE_DIR) / rel; }
 const fs::path kBaffle = src("assets/baffles/starmapper_default.obj");
 
