@@ -23,6 +23,7 @@
 #include "sensor/imaging_array.h"
 #include "sensor/pmt_budget.h"
 #include "study/chain.h"
+#include "study/detection_json.h"
 #include "study/run_setup.h"
 #include "study/scenario.h"
 
@@ -125,26 +126,9 @@ void run_detect(const DetectOptions& o, const std::function<bool(const char*)>& 
   const double e = worst.total_w_m2;
   json j;
   if (detector == "pmt") {
-    const PmtDetection d = detect_pmt(pmt, {threshold, hv_cut_current_a}, e);
-    j = {{"detector", "pmt"},
-         {"detected", d.detected},
-         {"snr", d.snr},
-         {"threshold", d.threshold},
-         {"margin", d.margin},
-         {"margin_mag", d.margin_mag},
-         {"limiting_magnitude", d.limiting_magnitude},
-         {"star_magnitude", pmt.star_magnitude},
-         {"stray_irradiance_w_m2", e},
-         {"slit_area_m2", d.slit_area_m2},
-         {"stray_power_w", d.stray_power_w},
-         {"stray_current_a", d.budget.stray_a},
-         {"signal_a", d.budget.signal_a},
-         {"noise_a", d.budget.noise_a},
-         {"background_a", d.budget.background_a},
-         {"dark_a", d.budget.dark_a},
-         {"false_pulse_rate_hz", d.false_pulse_rate_hz},
-         {"hv_cut", d.hv_cut},
-         {"hv_cut_current_a", hv_cut_current_a}};
+    const study::PmtDetectionReport report = study::pmt_detection_report(pmt, {threshold, hv_cut_current_a}, e);
+    const PmtDetection& d = report.detection;
+    j = report.json;
     if (!o.json) {
       fmt::print("Photomultiplier starmapper, star m = {:.2f}, focal stray irradiance {:.4e} W/m2\n", pmt.star_magnitude, e);
       fmt::print("  stray power {:.4e} W through the slit ({:.4e} m2) -> stray current {:.4e} A\n", d.stray_power_w,
@@ -156,26 +140,11 @@ void run_detect(const DetectOptions& o, const std::function<bool(const char*)>& 
         fmt::print("  HIGH-VOLTAGE CUT: stray cathode current {:.3e} A exceeds {:.3e} A\n", d.budget.stray_a, hv_cut_current_a);
     }
   } else {
-    const ArrayBudget b = array_budget(arr, e);
-    const bool detected = b.snr >= threshold;
-    const double lim = array_limiting_magnitude(arr, e, threshold);
-    j = {{"detector", "array"},
-         {"detected", detected},
-         {"snr", b.snr},
-         {"threshold", threshold},
-         {"margin", b.snr / threshold},
-         {"margin_mag", lim - arr.star_magnitude},
-         {"limiting_magnitude", lim},
-         {"star_magnitude", arr.star_magnitude},
-         {"stray_irradiance_w_m2", e},
-         {"stray_power_w", b.stray_power_per_pixel_w},
-         {"stray_power_is_per_pixel", true},
-         {"star_electrons", b.star_electrons},
-         {"stray_electrons_per_pixel", b.stray_electrons_per_pixel},
-         {"dark_electrons_per_pixel", b.dark_electrons_per_pixel},
-         {"read_noise_e", b.read_noise_e},
-         {"spot_pixels", b.spot_pixels},
-         {"noise_electrons", b.noise_electrons}};
+    const study::ArrayDetectionReport report = study::array_detection_report(arr, threshold, e);
+    const ArrayBudget& b = report.budget;
+    const bool detected = report.detected;
+    const double lim = report.limiting_magnitude;
+    j = report.json;
     if (!o.json) {
       fmt::print("Imaging star tracker, star m = {:.2f}, focal stray irradiance {:.4e} W/m2\n", arr.star_magnitude, e);
       fmt::print("  star {:.4e} e, stray {:.4e} e/pixel ({:.4e} W/pixel), dark {:.4e} e/pixel, read {:.3g} e, spot {:.2f} pixels\n",

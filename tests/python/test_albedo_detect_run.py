@@ -65,6 +65,8 @@ def test_detect_equals_cli(cli_json, fast_scenario):
         py = stray.detect(1e-8, **kwargs)
         for key, value in py.items():
             assert cli[key] == value, key
+        # Every key of the CLI's verdict but those naming the scenario it came from.
+        assert set(py) == set(cli) - {"scenario", "worst_case"}
 
 
 def test_focal_map_shape_extent_and_calibration(fast_scenario):
