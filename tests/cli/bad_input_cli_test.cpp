@@ -212,11 +212,6 @@ std::vector<BadInput> table() {
 
 class BadInputCli : public ::testing::TestWithParam<BadInput> {};
 
-std::string substitute(std::string s, const std::string& key, const std::string& value) {
-  for (std::size_t p; (p = s.find(key)) != std::string::npos;) s.replace(p, key.size(), value);
-  return s;
-}
-
 TEST_P(BadInputCli, RefusedWithExitTwoNamedReasonAndNoOutput) {
   const BadInput& row = GetParam();
   const fs::path dir = stray::test::scratch_dir("stray_bad_input");
@@ -225,12 +220,9 @@ TEST_P(BadInputCli, RefusedWithExitTwoNamedReasonAndNoOutput) {
     tube << tube_obj();
   }
   if (!row.file.empty()) std::ofstream(dir / row.file, std::ios::binary) << row.content;
-  const std::string args = substitute(substitute(row.args, "{in}", (dir / row.file).string()), "{dir}", dir.string());
+  const std::string args = stray::test::substitute(stray::test::substitute(row.args, "{in}", (dir / row.file).string()), "{dir}", dir.string());
   const CliRun r = stray::test::run_stray(args, dir);
-  EXPECT_EQ(r.code, 2) << args << "\nstderr: " << r.err;
-  for (const auto& part : row.message) EXPECT_NE(r.err.find(part), std::string::npos) << "'" << part << "' not in: " << r.err;
-  if (row.output.empty()) EXPECT_EQ(r.out, "") << "stdout must stay empty";
-  else EXPECT_FALSE(fs::exists(dir / row.output)) << row.output << " was left behind";
+  stray::test::expect_refused(r.code, r.out, r.err, args, row.message, dir, row.output);
   // No temporary either: the folder holds only the inputs.
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();

@@ -96,6 +96,16 @@ int signal_after_checkpoint(std::vector<std::string> args, const fs::path& file,
 // several times slower; the same assertions.
 std::string rays(std::uint64_t n) { return std::to_string(std::getenv("STRAY_SANITIZED") ? n / 5 : n); }
 
+// Arguments as single-quoted shell words, for run_stray.
+std::string words(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& w : v) {
+    if (!s.empty()) s += ' ';
+    s += "'" + w + "'";
+  }
+  return s;
+}
+
 std::mt19937 test_rng(unsigned* seed_out) {
   std::random_device device;
   *seed_out = device();
@@ -138,24 +148,31 @@ TEST(Checkpoint, RunKilledAtRandomMomentsResumesToTheSameSummary) {
   EXPECT_FALSE(fs::exists(resumed.string() + ".tmp"));
 }
 
-TEST(Checkpoint, SweepStoppedBySigtermResumesToTheSameRanking) {
-  const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
-  const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "sweep.ckpt";
-  const std::vector<std::string> args{"sweep", kScenario, "--vary", "length_mm=80:120:20", "--set", "pst.rays=" + rays(1000000),
-                                      "--quiet"};
-  std::string words;
-  for (const auto& w : args) words += " '" + w + "'";
-  const CliRun a = run_stray(words + " --out " + q(plain));
-  ASSERT_EQ(a.code, 0) << a.err;
+// A command writing --out DIR, three times: uninterrupted into DIR/plain; into DIR/resumed with
+// checkpoints, stopped by `signal_number` at a random moment after its first checkpoint (exit
+// `stopped_code`, no folder written); resumed with one thread. Returns {plain, resumed}.
+std::pair<fs::path, fs::path> stop_and_resume(const std::vector<std::string>& args, const fs::path& dir,
+                                              int signal_number, int stopped_code) {
+  const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "run.ckpt";
+  const CliRun a = run_stray(words(args) + " --out " + q(plain));
+  EXPECT_EQ(a.code, 0) << a.err;
   std::vector<std::string> b = args;
   b.insert(b.end(), {"--out", resumed.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"});
   unsigned seed = 0;
   std::mt19937 rng = test_rng(&seed);
-  EXPECT_EQ(signal_after_checkpoint(b, ckpt, SIGTERM, rng, 0.3), 143) << "random seed " << seed;
-  ASSERT_TRUE(fs::exists(ckpt));
+  EXPECT_EQ(signal_after_checkpoint(b, ckpt, signal_number, rng, 0.3), stopped_code) << "random seed " << seed;
+  EXPECT_TRUE(fs::exists(ckpt));
   EXPECT_FALSE(fs::exists(resumed));
-  const CliRun c = run_stray(words + " --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
-  ASSERT_EQ(c.code, 0) << c.err;
+  const CliRun c = run_stray(words(args) + " --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
+  EXPECT_EQ(c.code, 0) << c.err;
+  return {plain, resumed};
+}
+
+TEST(Checkpoint, SweepStoppedBySigtermResumesToTheSameRanking) {
+  const auto [plain, resumed] = stop_and_resume(
+      {"sweep", kScenario, "--vary", "length_mm=80:120:20", "--set", "pst.rays=" + rays(1000000), "--quiet"},
+      stray::test::scratch_dir("stray_checkpoint"), SIGTERM, 143);
+  ASSERT_FALSE(HasFailure());
   json ja = json::parse(slurp(plain / "summary.json")), jb = json::parse(slurp(resumed / "summary.json"));
   for (json* j : {&ja, &jb})
     for (const char* k : {"timings_s", "threads", "seconds"}) j->erase(k);
@@ -175,23 +192,10 @@ json without_seconds(json j) {
 }
 
 TEST(Checkpoint, DesignStoppedBySigintResumesToTheSameDesign) {
-  const fs::path dir = stray::test::scratch_dir("stray_checkpoint");
-  const fs::path plain = dir / "plain", resumed = dir / "resumed", ckpt = dir / "design.ckpt";
-  const std::vector<std::string> args{"design",     kScenario, "--vary",           "length_mm=80:120", "--evaluations",
-                                      "5",          "--at-deg", "20",              "--set",            "pst.rays=" + rays(300000),
-                                      "--quiet"};
-  std::string words;
-  for (const auto& w : args) words += " '" + w + "'";
-  const CliRun a = run_stray(words + " --out " + q(plain));
-  ASSERT_EQ(a.code, 0) << a.err;
-  std::vector<std::string> b = args;
-  b.insert(b.end(), {"--out", resumed.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"});
-  unsigned seed = 0;
-  std::mt19937 rng = test_rng(&seed);
-  EXPECT_EQ(signal_after_checkpoint(b, ckpt, SIGINT, rng, 0.3), 130) << "random seed " << seed;
-  ASSERT_TRUE(fs::exists(ckpt));
-  const CliRun c = run_stray(words + " --threads 1 --out " + q(resumed) + " --resume " + q(ckpt));
-  ASSERT_EQ(c.code, 0) << c.err;
+  const auto [plain, resumed] = stop_and_resume({"design", kScenario, "--vary", "length_mm=80:120", "--evaluations", "5",
+                                                 "--at-deg", "20", "--set", "pst.rays=" + rays(300000), "--quiet"},
+                                                stray::test::scratch_dir("stray_checkpoint"), SIGINT, 130);
+  ASSERT_FALSE(HasFailure());
   EXPECT_EQ(without_seconds(json::parse(slurp(plain / "design.json"))),
             without_seconds(json::parse(slurp(resumed / "design.json"))));
 }
@@ -207,14 +211,6 @@ class CheckpointPst : public ::testing::Test {
   std::vector<std::string> args(const std::string& n = rays(2000000)) const {
     return {"pst", "--baffle", mesh_.string(), "--material", "*=lambertian:0.04", "--angles", "0:90:2", "--method",
             "adjoint", "--rays", n, "--json"};
-  }
-  static std::string words(const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& w : v) {
-      if (!s.empty()) s += ' ';
-      s += "'" + w + "'";
-    }
-    return s;
   }
   fs::path dir_, mesh_;
 };

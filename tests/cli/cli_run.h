@@ -60,6 +60,27 @@ inline std::string q(const std::filesystem::path& p) {
   return word;
 }
 
+// `s` with every `key` replaced by `value` ("{dir}" → the scratch folder in the table tests).
+inline std::string substitute(std::string s, const std::string& key, const std::string& value) {
+  for (std::size_t p; (p = s.find(key)) != std::string::npos;) s.replace(p, key.size(), value);
+  return s;
+}
+
+// What every refused input must show (the bad-input and hostile-size tables): exit status 2, each
+// of `message` on stderr, and no output: stdout empty when `output` is "", else no file
+// dir/output.
+inline void expect_refused(int code, const std::string& out, const std::string& err, const std::string& args,
+                           const std::vector<std::string>& message, const std::filesystem::path& dir,
+                           const std::string& output) {
+  EXPECT_EQ(code, 2) << args << "\nstderr: " << err;
+  for (const auto& part : message) EXPECT_NE(err.find(part), std::string::npos) << "'" << part << "' not in: " << err;
+  if (output.empty()) {
+    EXPECT_EQ(out, "") << "stdout must stay empty";
+  } else {
+    EXPECT_FALSE(std::filesystem::exists(dir / output)) << output << " was left behind";
+  }
+}
+
 // `stray ARGS` (ARGS as shell words), run in folder `cwd` when given.
 inline CliRun run_stray(const std::string& args, const std::filesystem::path& cwd = {}) {
   return run_command(std::string("'") + STRAY_EXE + "' ", args, cwd);

@@ -196,11 +196,6 @@ std::vector<Hostile> rows() {
   };
 }
 
-std::string substitute(std::string s, const std::string& key, const std::string& value) {
-  for (std::size_t p; (p = s.find(key)) != std::string::npos;) s.replace(p, key.size(), value);
-  return s;
-}
-
 class HostileSizeCli : public ::testing::TestWithParam<Hostile> {};
 
 TEST_P(HostileSizeCli, RefusedUpFrontWithTheLimitNamedAndSmallMemory) {
@@ -212,12 +207,9 @@ TEST_P(HostileSizeCli, RefusedUpFrontWithTheLimitNamedAndSmallMemory) {
   if (row.write) row.write(dir);
   std::vector<std::string> inputs;
   for (const auto& e : fs::directory_iterator(dir)) inputs.push_back(e.path().filename().string());
-  const std::string args = substitute(row.args, "{dir}", dir.string());
+  const std::string args = stray::test::substitute(row.args, "{dir}", dir.string());
   const stray::test::MeasuredRun r = stray::test::run_stray_measured("--threads 2 " + args, {}, dir);
-  EXPECT_EQ(r.code, 2) << args << "\nstderr: " << r.err;
-  for (const auto& part : row.message) EXPECT_NE(r.err.find(part), std::string::npos) << "'" << part << "' not in: " << r.err;
-  if (row.output.empty()) EXPECT_EQ(r.out, "") << "stdout must stay empty";
-  else EXPECT_FALSE(fs::exists(dir / row.output)) << row.output << " was left behind";
+  stray::test::expect_refused(r.code, r.out, r.err, args, row.message, dir, row.output);
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     EXPECT_NE(std::find(inputs.begin(), inputs.end(), name), inputs.end()) << "left behind: " << name;
