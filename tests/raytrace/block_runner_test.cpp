@@ -8,6 +8,7 @@
 //    bit-identical to a run of exactly that many paths without the trigger (so it is as
 //    reproducible as any run), for 1 and 2 threads.
 #include "raytrace/block_runner.h"
+#include "raytrace/fake_block.h"
 
 #include <cmath>
 
@@ -21,15 +22,6 @@
 
 namespace stray::raytrace {
 namespace {
-
-// A block's tally from its index alone: sums that do not add exactly in another order.
-void fake_block(std::uint64_t block, std::size_t slot, Tally& t) {
-  for (int i = 0; i < 3; ++i) {
-    const double v = 1.0 / (1.0 + 0.37 * static_cast<double>(block) + 0.11 * static_cast<double>(slot) + i * 1e-3);
-    t.add_path(PathScore{v * 1e-3, v});
-    t.by_order[1] += v;
-  }
-}
 
 std::vector<Tally> run_fake(std::uint64_t n_blocks, std::size_t slots, bool per_slot, int threads,
                             std::uint64_t* done = nullptr, std::uint64_t stop_after = 0) {

@@ -15,21 +15,13 @@
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "raytrace/block_runner.h"
+#include "raytrace/fake_block.h"
 #include "test_scratch.h"
 
 namespace stray::raytrace {
 namespace {
 
 namespace fs = std::filesystem;
-
-void fake_block(std::uint64_t block, std::size_t slot, Tally& t) {
-  for (int i = 0; i < 3; ++i) {
-    const double v = 1.0 / (1.0 + 0.37 * static_cast<double>(block) + 0.11 * static_cast<double>(slot) + i * 1e-3);
-    t.add_path(PathScore{v * 1e-3, v});
-    t.by_order[1] += v;
-    t.energy.injected += v;
-  }
-}
 
 struct FakeRun {
   std::uint64_t n_blocks = 3 * kBlocksPerChunk + 41;
